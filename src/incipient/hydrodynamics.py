@@ -1,0 +1,99 @@
+"""Drag and lift on the inclined ellipsoid (Eqs. 2-5 of the paper).
+
+Eq. 4 (Hoelzer & Sommerfeld 2008) has the form ``C_d = A/Re + B/sqrt(Re) + C`` for each
+orientation, and the blend of Eq. 3 is linear in the coefficients, so the drag is carried as the
+three numbers ``(A, B, C)``. That makes Eq. 9 a polynomial in sqrt(V) (see
+:mod:`incipient.threshold`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .geometry import sphericities
+from .validation import check_alpha, check_positive, check_shape
+
+__all__ = [
+    "drag_terms_axial",
+    "drag_terms_broadside",
+    "drag_terms",
+    "drag_coefficient",
+    "lift_ratio",
+    "lift_coefficient",
+    "fluid_forces",
+]
+
+
+def _newton_term(phi):
+    # 0.42 * 10^(0.4 (-log10 Phi)^0.2) (erratum 3): base-10 log, Phi clamped to <= 1.
+    return 0.42 * 10.0 ** (0.4 * (-np.log10(np.minimum(phi, 1.0))) ** 0.2)
+
+
+def drag_terms_axial(f):
+    """Coefficients (A, B, C) of C_d^0 (Eq. 4): flow along the major axis (alpha = 0).
+
+    ``C_d^0 = 8/(Re sqrt(Phi_l)) + 16/(Re sqrt(Phi)) + 3/(sqrt(Re) Phi^(3/4))
+    + 0.42 10^(0.4 (-log10 Phi)^0.2) / Phi_c``.
+    """
+    phi, phi_l, phi_c = sphericities(check_shape(f))
+    return (8.0 / np.sqrt(phi_l) + 16.0 / np.sqrt(phi), 3.0 / phi**0.75, _newton_term(phi) / phi_c)
+
+
+def drag_terms_broadside(f):
+    """Coefficients (A, B, C) of C_d^90 (Eq. 4): the paper's broadside form, Phi_l and Phi_c swapped."""
+    phi, phi_l, phi_c = sphericities(check_shape(f))
+    return (8.0 / np.sqrt(phi_c) + 16.0 / np.sqrt(phi), 3.0 / phi**0.75, _newton_term(phi) / phi_l)
+
+
+def drag_terms(f, alpha_deg):
+    """Coefficients (A, B, C) of the inclined drag C_d^alpha (Eq. 3).
+
+    ``C_d^alpha = C_d^0 + (C_d^90 - C_d^0) sin^3|alpha|`` (Rosendahl 2000). Only |alpha| enters
+    the hydrodynamics (NOTES.md), so that the blend weight stays in [0, 1].
+    """
+    w = np.abs(np.sin(np.radians(check_alpha(alpha_deg)))) ** 3
+    t0 = drag_terms_axial(f)
+    t90 = drag_terms_broadside(f)
+    return tuple(c0 + (c90 - c0) * w for c0, c90 in zip(t0, t90))
+
+
+def drag_coefficient(re, f, alpha_deg):
+    """Drag coefficient C_d^alpha at particle Reynolds number Re = V D_eq / nu (Eqs. 3, 4)."""
+    re = check_positive("re", re)
+    A, B, C = drag_terms(f, alpha_deg)
+    return A / re + B / np.sqrt(re) + C
+
+
+def lift_ratio(alpha_deg):
+    """C_l / C_d = sin^2 alpha cos alpha (Eq. 5), with |alpha| (>= 0 for |alpha| <= 90)."""
+    al = np.radians(np.abs(check_alpha(alpha_deg)))
+    return np.sin(al) ** 2 * np.cos(al)
+
+
+def lift_coefficient(re, f, alpha_deg):
+    """Lift coefficient C_l^alpha = C_d^alpha sin^2 alpha cos alpha (Eq. 5, Mando & Rosendahl 2010)."""
+    return drag_coefficient(re, f, alpha_deg) * lift_ratio(alpha_deg)
+
+
+def fluid_forces(v, d_eq, f, alpha_deg, rho_f, nu):
+    """Drag and lift magnitudes (Eq. 2) for a mean velocity ``v`` around the particle.
+
+    ``f_d = C_d/2 S_ep rho_f V^2``, ``f_l = C_l/2 S_ep rho_f V^2`` with ``S_ep = pi D_eq^2/4`` and
+    ``Re = V D_eq / nu`` (nu kinematic, erratum 7). ``v = 0`` gives zero forces.
+
+    Returns
+    -------
+    (drag, lift) : floats or arrays, newtons
+    """
+    v = np.asarray(v, dtype=float)
+    d_eq = check_positive("d_eq", d_eq, "m")
+    rho_f = check_positive("rho_f", rho_f, "kg/m^3")
+    nu = check_positive("nu", nu, "m^2/s")
+    if not np.all(np.isfinite(v)) or np.any(v < 0):
+        raise ValueError(f"v (mean velocity) must be finite and >= 0 m/s, got {v!r}")
+    A, B, C = drag_terms(f, alpha_deg)
+    s_ep = 0.25 * np.pi * d_eq**2
+    # C_d V^2 written without dividing by Re, so that V = 0 is regular.
+    cd_v2 = A * nu / d_eq * v + B * np.sqrt(nu / d_eq) * v**1.5 + C * v**2
+    drag = 0.5 * s_ep * rho_f * cd_v2
+    return drag, drag * lift_ratio(alpha_deg)
