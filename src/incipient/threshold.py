@@ -1,0 +1,187 @@
+"""Threshold of motion: solve Eq. 9 for u* and give Re* and tau* (Section 2.1 of the paper).
+
+For one pose, both velocity profiles make the mean velocity a fixed multiple of a power of u*
+(:mod:`incipient.flow`), and the drag of Eq. 4 is ``C_d = A/Re + B/sqrt(Re) + C``. Eq. 9,
+
+``C_d/2 S_ep rho_f V^2 = (W - C_l/2 S_ep rho_f V^2) K``,  ``C_l = C_d sin^2(alpha) cos(alpha)``,
+
+is then, with ``w = sqrt(V)`` and ``s = sin^2 alpha cos alpha``,
+
+``(1 + K s) (C w^4 + B sqrt(nu/D) w^3 + A nu/D w^2) = 2 W K / (S_ep rho_f)``,
+
+a polynomial with positive coefficients: increasing and convex for w > 0, so it has one positive
+root, and Newton's method started above it (at the smallest one-term root) descends to it
+monotonically. The solve is vectorised over the sizes of a curve.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .flow import laminar_height, turbulent_factor
+from .geometry import equivalent_diameter, equivalent_projected_area, volume
+from .hydrodynamics import drag_terms, fluid_forces, lift_ratio
+from .parameters import Parameters
+from .pocket import MODES, Pocket, pocket
+
+__all__ = ["Curve", "branch_factors", "solve_mean_velocity", "threshold", "panel_curves",
+           "eq9_residual", "RE_LAMINAR_MAX", "RE_TURBULENT_MIN", "CSV_COLUMNS", "curve_rows"]
+
+#: The paper's regime limits (Section 4.1): laminar below 4, turbulent from 30.
+RE_LAMINAR_MAX = 4.0
+RE_TURBULENT_MIN = 30.0
+
+CSV_COLUMNS = ("mode", "regime", "a_m", "nu_m2_s", "u_star_m_s", "re_star", "tau_star")
+
+
+@dataclass(frozen=True)
+class Curve:
+    """One threshold curve: a mode, a regime and a sweep over sizes."""
+
+    mode: str
+    regime: str
+    admissible: bool
+    governing: bool
+    a: np.ndarray
+    nu: float
+    u_star: np.ndarray
+    re_star: np.ndarray
+    tau_star: np.ndarray
+    mean_velocity: np.ndarray
+
+
+def branch_factors(pk: Pocket, params: Parameters):
+    """Geometric factors of the mean velocity for the pose, in units of a.
+
+    Returns ``(lam_hat, big_lam)``: laminar ``V = u*^2 (a lam_hat) / nu`` (Eq. 7 corrected) and
+    turbulent ``V = u* big_lam`` (Eq. 8), from the height of the particle's lowest point above the
+    virtual level, ``delta* = bottom - (R - level_over_d 2R)``.
+    """
+    r = params.r_over_a
+    level = r - params.level_over_d * 2.0 * r  # height of the zero-velocity level (units of a)
+    delta = pk.pose.bottom - level
+    p_y = pk.pose.p_y
+    lam_hat = float(laminar_height(delta, p_y))
+    big_lam = turbulent_factor(delta, p_y, params.z0_over_r * r, params.kappa, params.nodes)
+    return lam_hat, big_lam
+
+
+def solve_mean_velocity(k, a, params: Parameters, nu):
+    """Mean velocity V at the threshold of a mechanism with load factor ``k`` (Eq. 9), vectorised in a."""
+    a = np.asarray(a, dtype=float)
+    d = equivalent_diameter(a, params.f)
+    weight = (params.rho_s - params.rho_f) * params.g * volume(a, params.f)
+    s_ep = equivalent_projected_area(a, params.f)
+    A, B, C = drag_terms(params.f, params.alpha_deg)
+    scale = 1.0 + k * lift_ratio(params.alpha_deg)
+    c2 = scale * A * nu / d
+    c3 = scale * B * np.sqrt(nu / d)
+    c4 = scale * C
+    rhs = 2.0 * weight * k / (s_ep * params.rho_f)
+    w = np.minimum(np.minimum((rhs / c4) ** 0.25, np.cbrt(rhs / c3)), np.sqrt(rhs / c2))
+    for _ in range(200):
+        p = ((c4 * w + c3) * w + c2) * w * w - rhs
+        dp = ((4.0 * c4 * w + 3.0 * c3) * w + 2.0 * c2) * w
+        step = p / dp
+        w = w - step
+        if np.all(np.abs(step) <= params.rtol * w):
+            break
+    else:  # pragma: no cover - Newton from above on a convex polynomial always converges
+        raise RuntimeError("Eq. 9 did not converge")
+    return w * w
+
+
+def eq9_residual(u_star, k, a, params: Parameters, regime: str, nu, factors):
+    """Relative residual of Eq. 9, ``(drag - (W - lift) K) / drag``, computed from Eq. 2 afresh."""
+    lam_hat, big_lam = factors
+    a = np.asarray(a, dtype=float)
+    v = u_star**2 * lam_hat * a / nu if regime == "laminar" else u_star * big_lam
+    d = equivalent_diameter(a, params.f)
+    drag, lift = fluid_forces(v, d, params.f, params.alpha_deg, params.rho_f, nu)
+    weight = (params.rho_s - params.rho_f) * params.g * volume(a, params.f)
+    return (drag - (weight - lift) * k) / drag
+
+
+def threshold(k, a, params: Parameters, regime: str, nu=None, factors=None):
+    """Threshold friction velocity, Re* and tau* of one mechanism for sizes ``a`` in one regime.
+
+    Parameters
+    ----------
+    k : load factor of the mechanism (Eq. 1), > 0.
+    a : major semi-axes, m.
+    regime : 'laminar' (Eq. 7) or 'turbulent' (Eq. 8).
+    nu : viscosity; default ``params.nu_low_re`` for laminar and ``params.nu`` for turbulent.
+    factors : the pose's ``branch_factors`` (computed when not given).
+
+    Returns
+    -------
+    (u_star, re_star, tau_star, v) : arrays. ``tau* = rho_f u*^2 / ((rho_s - rho_f) g D_eq)``,
+    ``Re* = u* D_eq / nu``.
+    """
+    if regime not in ("laminar", "turbulent"):
+        raise ValueError(f"regime must be 'laminar' or 'turbulent', got {regime!r}")
+    if not (k is not None and np.isfinite(k) and k > 0):
+        raise ValueError(f"k (load factor) must be a finite number > 0, got {k!r}")
+    if nu is None:
+        nu = params.nu_low_re if regime == "laminar" else params.nu
+    if factors is None:
+        factors = branch_factors(pocket(params.f, params.alpha_deg, params.phi_deg, params.r_over_a), params)
+    lam_hat, big_lam = factors
+    a = np.asarray(a, dtype=float)
+    v = solve_mean_velocity(k, a, params, nu)
+    if regime == "laminar":
+        if lam_hat <= 0.0:
+            raise ValueError("the particle lies wholly below the virtual level: no laminar flow reaches it "
+                             "(reduce level_over_d)")
+        u_star = np.sqrt(v * nu / (lam_hat * a))
+    else:
+        if big_lam <= 0.0:
+            raise ValueError("the particle lies wholly below the roughness height y0: no turbulent flow "
+                             "reaches it (reduce z0_over_r or level_over_d)")
+        u_star = v / big_lam
+    d = equivalent_diameter(a, params.f)
+    re_star = u_star * d / nu
+    tau_star = params.rho_f * u_star**2 / ((params.rho_s - params.rho_f) * params.g * d)
+    return u_star, re_star, tau_star, v
+
+
+def panel_curves(params: Parameters, pk: Pocket | None = None):
+    """All threshold curves of one panel: every mode with a load factor, in each regime asked for.
+
+    With ``regime='auto'`` each branch keeps only its own range (laminar Re* < 4 with
+    ``nu_low_re``, turbulent Re* >= 30 with ``nu``), as the paper does; otherwise the whole sweep in
+    the one regime. Modes without a solution (K is None) give no curve; a pose not at rest gives
+    curves marked not governing. Returns ``(pocket, [Curve, ...])``.
+    """
+    if pk is None:
+        pk = pocket(params.f, params.alpha_deg, params.phi_deg, params.r_over_a)
+    factors = branch_factors(pk, params)
+    a = np.geomspace(params.a_min, params.a_max, params.points)
+    regimes = ("laminar", "turbulent") if params.regime == "auto" else (params.regime,)
+    curves = []
+    for mode in MODES:
+        mech = pk.mechanisms[mode]
+        if mech.K is None or not mech.K > 0:
+            continue
+        for regime in regimes:
+            nu = params.nu_low_re if regime == "laminar" else params.nu
+            if params.regime != "auto":
+                nu = params.nu if regime == "turbulent" else params.nu_low_re
+            u, re, tau, v = threshold(mech.K, a, params, regime, nu, factors)
+            if params.regime == "auto":
+                keep = re < RE_LAMINAR_MAX if regime == "laminar" else re >= RE_TURBULENT_MIN
+            else:
+                keep = np.ones_like(re, dtype=bool)
+            curves.append(Curve(mode, regime, mech.admissible, mode == pk.governing,
+                                a[keep], nu, u[keep], re[keep], tau[keep], v[keep]))
+    return pk, curves
+
+
+def curve_rows(curves):
+    """Rows of the curve CSV (columns :data:`CSV_COLUMNS`), numbers written with repr precision."""
+    for c in curves:
+        for a, u, re, tau in zip(c.a, c.u_star, c.re_star, c.tau_star):
+            yield (c.mode, c.regime, repr(float(a)), repr(float(c.nu)), repr(float(u)),
+                   repr(float(re)), repr(float(tau)))

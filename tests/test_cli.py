@@ -1,0 +1,91 @@
+import csv
+import io
+import json
+import subprocess
+import sys
+
+import pytest
+
+from incipient.cli import main
+
+
+def run(args, capsys):
+    code = main(args)
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_pocket_json_sphere(capsys):
+    code, out, _ = run(["pocket", "--f", "1", "--alpha", "0", "--json"], capsys)
+    d = json.loads(out)
+    assert code == 0
+    assert round(d["K_rolling"], 4) == 0.5774 and round(d["K_special"], 4) == 1.0
+    for key in ("K_sliding", "admissible", "at_rest", "governing", "x_centroid", "y_centroid"):
+        assert key in d
+    assert set(d["admissible"]) == {"rolling", "sliding", "special"}
+    assert d["governing"] == "rolling" and d["at_rest"] is True
+
+
+def test_pocket_not_at_rest(capsys):
+    code, out, _ = run(["pocket", "--f", "0.5", "--alpha", "35", "--json"], capsys)
+    d = json.loads(out)
+    assert d["at_rest"] is False and d["governing"] is None
+
+
+def test_curve_csv_has_all_modes_and_regimes(capsys):
+    code, out, _ = run(["curve", "--f", "0.75", "--alpha", "15"], capsys)
+    rows = list(csv.DictReader(io.StringIO(out)))
+    assert code == 0
+    assert list(rows[0]) == ["mode", "regime", "a_m", "nu_m2_s", "u_star_m_s", "re_star", "tau_star"]
+    assert {(r["mode"], r["regime"]) for r in rows} == {
+        (m, g) for m in ("rolling", "sliding", "special") for g in ("laminar", "turbulent")}
+
+
+def test_curve_nu_sets_both_and_out_file(tmp_path, capsys):
+    out = tmp_path / "c.csv"
+    code, _, _ = run(["curve", "--f", "0.75", "--alpha", "15", "--nu", "1e-4", "--regime", "laminar",
+                      "--points", "10", "--out", str(out)], capsys)
+    rows = list(csv.DictReader(out.open()))
+    assert code == 0 and len(rows) == 30 and {r["nu_m2_s"] for r in rows} == {"0.0001"}
+
+
+def test_curve_is_deterministic(capsys):
+    _, a, _ = run(["curve", "--f", "0.5", "--alpha", "15"], capsys)
+    _, b, _ = run(["curve", "--f", "0.5", "--alpha", "15"], capsys)
+    assert a == b
+
+
+@pytest.mark.parametrize("args,word", [
+    (["pocket", "--f", "0", "--alpha", "0"], "f (aspect ratio"),
+    (["pocket", "--f", "0.5", "--alpha", "95"], "alpha_deg"),
+    (["curve", "--f", "0.5", "--alpha", "0", "--nu", "-1"], "nu must be > 0"),
+    (["curve", "--f", "0.5", "--alpha", "0", "--a-min", "0"], "a_min"),
+    (["curve", "--f", "0.5", "--alpha", "0", "--points", "1"], "points"),
+    (["curve", "--f", "nan", "--alpha", "0"], "finite"),
+    (["pocket", "--f", "abc", "--alpha", "0"], "invalid float"),
+])
+def test_bad_input_exit_2_one_line(args, word, capsys):
+    with pytest.raises(SystemExit) if "abc" in args else _null():
+        code, out, err = run(args, capsys)
+        assert code == 2 and out == ""
+        assert word in err and len(err.strip().splitlines()) == 1
+    if "abc" in args:
+        err = capsys.readouterr().err
+        assert word in err and len(err.strip().splitlines()) == 1
+
+
+class _null:
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+
+def test_console_script_and_module_entry():
+    r = subprocess.run([sys.executable, "-m", "incipient", "pocket", "--f", "1", "--alpha", "0"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0 and "K_rolling" in r.stdout
+    r = subprocess.run([sys.executable, "-m", "incipient", "pocket", "--f", "2", "--alpha", "0"],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "Traceback" not in r.stderr and r.stderr.count("\n") == 1

@@ -1,0 +1,59 @@
+import numpy as np
+import pytest
+
+from incipient import geometry as g
+
+
+def test_sphere_sphericities_are_one():
+    phi, phi_l, phi_c = g.sphericities(1.0)
+    assert phi == pytest.approx(1.0, abs=1e-15)
+    assert phi_l == pytest.approx(1.0, abs=1e-14)
+    assert phi_c == pytest.approx(1.0, abs=1e-15)
+
+
+def test_equivalent_diameter_is_volume_equivalent():
+    a, f = 0.003, 0.6
+    d = g.equivalent_diameter(a, f)
+    assert np.pi / 6 * d**3 == pytest.approx(g.volume(a, f), rel=1e-14)
+
+
+def test_thomsen_exact_for_sphere():
+    assert g.surface_thomsen(2.0, 1.0) == pytest.approx(4 * np.pi * 4.0, rel=1e-14)
+
+
+@pytest.mark.parametrize("f", np.linspace(0.2, 1.0, 33))
+def test_thomsen_within_1p1_percent_of_exact_spheroid(f):
+    exact = g.surface_exact(1.0, f)
+    assert abs(g.surface_thomsen(1.0, f) / exact - 1.0) < 0.011
+
+
+def test_exact_spheroid_surface_against_quadrature():
+    from scipy.integrate import quad
+
+    a, f = 1.0, 0.3
+    b = f * a
+    # surface of revolution x in [-a, a], radius r(x) = b sqrt(1 - x^2/a^2)
+    r = lambda x: b * np.sqrt(1 - x**2 / a**2)
+    dr = lambda x: -b * x / (a**2 * np.sqrt(1 - x**2 / a**2))
+    val, _ = quad(lambda x: 2 * np.pi * r(x) * np.sqrt(1 + dr(x) ** 2), -a, a, limit=200)
+    assert g.surface_exact(a, f) == pytest.approx(val, rel=1e-8)
+
+
+def test_sphericity_never_above_one_and_finite():
+    f = np.linspace(1e-3, 1.0, 2001)
+    phi, phi_l, phi_c = g.sphericities(f)
+    assert np.all(phi <= 1.0) and np.all(np.isfinite(phi_l)) and np.all(phi_c > 0)
+
+
+def test_vertical_extent_closed_form_against_sampled_boundary():
+    a, f, alpha = 1.0, 0.4, 23.0
+    t = np.linspace(0, 2 * np.pi, 200001)
+    al = np.radians(alpha)
+    y = a * np.cos(t) * np.sin(al) + f * a * np.sin(t) * np.cos(al)
+    assert g.vertical_extent(a, f, alpha) == pytest.approx(y.max() - y.min(), rel=1e-9)
+
+
+def test_vertical_extent_limits_and_projected_area():
+    assert g.vertical_extent(1.0, 0.5, 0.0) == pytest.approx(1.0)
+    assert g.vertical_extent(1.0, 0.5, 90.0) == pytest.approx(2.0)
+    assert g.projected_area(1.0, 0.5, 0.0) == pytest.approx(np.pi * 0.5 * 0.5)

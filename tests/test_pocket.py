@@ -1,0 +1,121 @@
+import math
+
+import numpy as np
+import pytest
+
+from conftest import assert_continuous
+from incipient.pocket import ellipse_support, pocket, rest_pose
+
+
+def test_sphere_limits():
+    pk = pocket(1.0, 0.0)
+    assert pk.K["rolling"] == pytest.approx(math.tan(math.radians(30)), rel=1e-12)
+    assert pk.K["special"] == pytest.approx(math.tan(math.radians(45)), rel=1e-12)
+    assert pk.governing == "rolling" and pk.at_rest
+    assert not pk.admissible["sliding"]  # normals meet at G: no arm for the load
+    assert pk.pose.centroid[1] == pytest.approx(math.sqrt(3.0), rel=1e-14)
+
+
+@pytest.mark.parametrize("phi", [5.0, 15.0, 30.0])
+@pytest.mark.parametrize("r", [0.5, 1.0, 2.0])
+def test_sphere_special_case_is_tan_beta_plus_phi(phi, r):
+    pk = pocket(1.0, 10.0, phi_deg=phi, r_over_a=r)
+    beta = math.degrees(math.asin(r / (1.0 + r)))
+    assert pk.pose.beta_down_deg == pytest.approx(beta, abs=1e-10)
+    assert pk.K["special"] == pytest.approx(math.tan(math.radians(beta + phi)), rel=1e-12)
+    assert pk.K["rolling"] == pytest.approx(math.tan(math.radians(beta)), rel=1e-12)
+
+
+@pytest.mark.parametrize("f", [1.0, 1 - 1e-12, 0.75, 0.5, 0.2, 0.1])
+@pytest.mark.parametrize("alpha", [-90.0, -89.999, -35.0, 0.0, 15.0, 35.0, 89.999, 90.0])
+@pytest.mark.parametrize("r", [0.5, 1.0, 3.0])
+def test_pose_is_tangent_to_both_cylinders(f, alpha, r):
+    pose = rest_pose(f, alpha, r)
+    al = math.radians(alpha)
+    ca, sa = math.cos(al), math.sin(al)
+    for p, m, c in ((pose.contact_down, pose.normal_down, (r, 0.0)), (pose.contact_up, pose.normal_up, (-r, 0.0))):
+        # on the cylinder, on the ellipse, and the normals of both are the same line
+        assert math.hypot(p[0] - c[0], p[1] - c[1]) == pytest.approx(r, abs=1e-12)
+        d = p - pose.centroid
+        u, v = ca * d[0] + sa * d[1], -sa * d[0] + ca * d[1]
+        assert u**2 + (v / f) ** 2 == pytest.approx(1.0, abs=1e-12)
+        to_centre = (np.array(c) - p) / r
+        assert np.allclose(-m, to_centre, atol=1e-12)
+    assert pose.centroid[1] > 0
+
+
+def test_pose_is_the_lowest_non_penetrating_position():
+    # brute force: at fixed orientation, scan x and find the lowest y that clears both cylinders
+    f, alpha, r = 0.5, 20.0, 1.0
+    pose = rest_pose(f, alpha, r)
+    t = np.linspace(0, 2 * np.pi, 4001)
+    al = math.radians(alpha)
+    bx = np.cos(t) * math.cos(al) - f * np.sin(t) * math.sin(al)
+    by = np.cos(t) * math.sin(al) + f * np.sin(t) * math.cos(al)
+    best = None
+    for x in np.linspace(-0.5, 0.5, 801) + pose.centroid[0]:
+        # lowest y so that every boundary point is outside both circles
+        lo, hi = 0.0, 4.0
+        for _ in range(50):
+            y = 0.5 * (lo + hi)
+            px, py = x + bx, y + by
+            clear = np.all((px - r) ** 2 + py**2 >= r * r) and np.all((px + r) ** 2 + py**2 >= r * r)
+            lo, hi = (lo, y) if clear else (y, hi)
+        if best is None or hi < best[1]:
+            best = (x, hi)
+    assert best[1] == pytest.approx(pose.centroid[1], abs=2e-4)
+    assert best[0] == pytest.approx(pose.centroid[0], abs=3e-3)
+
+
+def test_support_point_normal_is_outward_normal():
+    f, al = 0.4, 0.3
+    for psi in np.linspace(-3, 3, 13):
+        p, _ = ellipse_support(psi, f, al)
+        # gradient of the implicit form at p
+        ca, sa = math.cos(al), math.sin(al)
+        u, v = ca * p[0] + sa * p[1], -sa * p[0] + ca * p[1]
+        gu, gv = 2 * u, 2 * v / f**2
+        g = np.array([ca * gu - sa * gv, sa * gu + ca * gv])
+        assert np.allclose(g / np.linalg.norm(g), [math.cos(psi), math.sin(psi)], atol=1e-12)
+
+
+def test_not_at_rest_case_reports_range_and_no_threshold():
+    pk = pocket(0.5, 35.0)
+    assert not pk.at_rest and pk.governing is None and pk.K_sound is None
+    lo, hi = pk.hold_range
+    assert lo < hi < 0.0  # it is held only by an upstream push
+
+
+def test_paper_governing_equals_limit_analysis_on_the_paper_grid():
+    for f in (1.0, 0.75, 0.5):
+        for alpha in (0.0, 15.0, 35.0, -15.0):
+            pk = pocket(f, alpha)
+            if pk.at_rest:
+                assert pk.K_governing == pytest.approx(pk.K_sound, rel=1e-9)
+
+
+def test_mirror_symmetry_of_the_pocket():
+    # alpha -> -alpha mirrors the pose: the hold range flips sign
+    a, b = pocket(0.6, 25.0), pocket(0.6, -25.0)
+    assert a.pose.centroid[0] == pytest.approx(-b.pose.centroid[0], abs=1e-12)
+    assert a.hold_range[0] == pytest.approx(-b.hold_range[1], rel=1e-8)
+
+
+def _k(f, alpha, key):
+    pk = pocket(f, alpha)
+    if key == "governing":
+        return np.nan if pk.K_governing is None else pk.K_governing
+    v = pk.K[key]
+    return np.nan if v is None else v
+
+
+@pytest.mark.parametrize("f", [0.9, 0.75, 0.6, 0.5])
+@pytest.mark.parametrize("key", ["rolling", "special", "governing"])
+def test_load_factors_continuous_in_alpha(f, key):
+    assert_continuous(lambda al: _k(f, al, key), -60.0, 60.0)
+
+
+@pytest.mark.parametrize("alpha", [0.0, 15.0, 35.0])
+@pytest.mark.parametrize("key", ["rolling", "special", "governing"])
+def test_load_factors_continuous_in_f(alpha, key):
+    assert_continuous(lambda f: _k(f, alpha, key), 0.3, 1.0)

@@ -1,0 +1,30 @@
+import numpy as np
+import pytest
+
+from incipient.reference_curves import cao_pender_meng, paphitis, reference_band, reference_curves
+
+
+def test_paphitis_limits():
+    assert paphitis(1e4) == pytest.approx(0.188 / 10001 + 0.0475, rel=1e-6)
+    assert paphitis(0.01) == pytest.approx(0.188 / 1.01 + 0.0475 * (1 - 0.699 * np.exp(-0.00015)))
+
+
+def test_cao_pieces_continuous():
+    for x in (6.61, 282.84):
+        lo, hi = cao_pender_meng(np.array([x * (1 - 1e-9), x * (1 + 1e-9)]))
+        # the published pieces meet to within 2 % (their rounding), not exactly
+        assert lo == pytest.approx(hi, rel=2e-2)
+
+
+def test_conversion_re_star_is_sqrt_theta_rep():
+    curves = reference_curves(50)
+    assert len(curves) == 4
+    for re, th in curves.values():
+        assert np.all(np.diff(re) > 0) and np.all((th > 0.01) & (th < 1.0))
+
+
+def test_band_contains_paphitis():
+    re = np.geomspace(0.1, 1e3, 20)
+    lo, hi = reference_band(re)
+    p = paphitis(re)
+    assert np.all(lo <= p * (1 + 1e-4)) and np.all(p <= hi * (1 + 1e-4))

@@ -1,0 +1,77 @@
+import numpy as np
+import pytest
+
+from conftest import assert_continuous
+from incipient import Parameters, panel_curves, pocket
+from incipient.threshold import RE_LAMINAR_MAX, RE_TURBULENT_MIN, branch_factors, eq9_residual, threshold
+
+
+@pytest.mark.parametrize("f,alpha", [(1.0, 0.0), (0.75, 15.0), (0.5, 0.0), (0.5, 15.0), (0.3, -20.0)])
+def test_every_solved_u_star_satisfies_eq9(f, alpha):
+    params = Parameters(f=f, alpha_deg=alpha)
+    pk, curves = panel_curves(params.replace(regime="laminar"))
+    pk, curves2 = panel_curves(params.replace(regime="turbulent"))
+    factors = branch_factors(pk, params)
+    assert curves and curves2
+    for c in curves + curves2:
+        k = pk.mechanisms[c.mode].K
+        res = eq9_residual(c.u_star, k, c.a, params, c.regime, c.nu, factors)
+        assert np.max(np.abs(res)) < 1e-10
+
+
+def test_auto_regime_keeps_only_its_ranges_and_uses_paper_viscosities():
+    pk, curves = panel_curves(Parameters(f=0.75, alpha_deg=15.0))
+    modes = {(c.mode, c.regime) for c in curves}
+    assert modes == {(m, r) for m in ("rolling", "sliding", "special") for r in ("laminar", "turbulent")}
+    for c in curves:
+        if c.regime == "laminar":
+            assert c.nu == 1e-3 and np.all(c.re_star < RE_LAMINAR_MAX) and c.re_star.min() < 0.1
+        else:
+            assert c.nu == 1e-5 and np.all(c.re_star >= RE_TURBULENT_MIN) and c.re_star.max() > 1e3
+
+
+def test_tau_star_falls_in_laminar_and_rises_in_turbulent_range():
+    pk, curves = panel_curves(Parameters(f=1.0, alpha_deg=0.0))
+    for c in curves:
+        d = np.diff(c.tau_star)
+        assert np.all(d < 0) if c.regime == "laminar" else np.all(d > 0)
+
+
+def test_stokes_limit_tau_star_is_size_independent():
+    # with C_d = A/Re and V = u*^2 lam/nu, the drag is rho u*^2 (...) a^2: tau* tends to a constant
+    params = Parameters(f=0.75, alpha_deg=0.0, nu_low_re=10.0)
+    pk = pocket(0.75, 0.0)
+    k = pk.K_governing
+    _, _, t1, _ = threshold(k, np.array([1e-5]), params, "laminar")
+    _, _, t2, _ = threshold(k, np.array([1e-6]), params, "laminar")
+    assert t1[0] == pytest.approx(t2[0], rel=1e-3)
+
+
+def test_governing_mode_has_the_least_tau_star():
+    pk, curves = panel_curves(Parameters(f=0.5, alpha_deg=0.0, regime="turbulent"))
+    tau = {c.mode: c.tau_star for c in curves if c.admissible}
+    gov = tau[pk.governing]
+    for m, t in tau.items():
+        assert np.all(gov <= t * (1 + 1e-12))
+
+
+def _tau(f, alpha, a=2e-3):
+    params = Parameters(f=f, alpha_deg=alpha)
+    pk = pocket(f, alpha)
+    if pk.K_governing is None:
+        return np.nan
+    return threshold(pk.K_governing, np.array([a]), params, "turbulent")[2][0]
+
+
+def test_threshold_continuous_in_alpha_and_f():
+    assert_continuous(lambda al: _tau(0.75, al), -40.0, 40.0, n=81)
+    # below f = 1: Eq. 4's (-log10 Phi)^0.2 is continuous but has a cusp at Phi = 1 (book, errata)
+    assert_continuous(lambda f: _tau(f, 15.0), 0.4, 0.999, n=61)
+
+
+def test_bad_load_factor_and_regime():
+    params = Parameters()
+    with pytest.raises(ValueError, match="k \\(load factor\\)"):
+        threshold(-1.0, np.array([1e-3]), params, "laminar")
+    with pytest.raises(ValueError, match="regime"):
+        threshold(0.5, np.array([1e-3]), params, "transition")

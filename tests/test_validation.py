@@ -1,0 +1,52 @@
+import math
+
+import pytest
+
+from incipient import Parameters, pocket
+
+
+@pytest.mark.parametrize("field,value,match", [
+    ("f", 0.0, r"f \(aspect ratio b/a\) must be in \(0, 1\]"),
+    ("f", 1.0001, r"f \(aspect ratio"),
+    ("f", -0.5, r"f \(aspect ratio"),
+    ("f", math.nan, "f must be finite"),
+    ("alpha_deg", 90.5, r"alpha_deg .* must be in \[-90, 90\]"),
+    ("alpha_deg", -91.0, r"alpha_deg"),
+    ("alpha_deg", math.inf, "alpha_deg must be finite"),
+    ("rho_s", 0.0, "rho_s must be > 0"),
+    ("rho_f", -1.0, "rho_f must be > 0"),
+    ("rho_s", 0.5, "rho_s must be greater than rho_f"),
+    ("rho_s", math.nan, "rho_s must be finite"),
+    ("nu", 0.0, "nu must be > 0"),
+    ("nu", -1e-5, "nu must be > 0"),
+    ("nu", math.inf, "nu must be finite"),
+    ("nu_low_re", 0.0, "nu_low_re must be > 0"),
+    ("g", 0.0, "g must be > 0"),
+    ("a_min", 0.0, "a_min must be > 0"),
+    ("a_min", -1e-3, "a_min must be > 0"),
+    ("a_max", 1e-6, "a_max must be greater than a_min"),
+    ("a_max", math.nan, "a_max must be finite"),
+    ("phi_deg", 90.0, r"phi_deg must be in \[0, 90\)"),
+    ("r_over_a", 0.0, "r_over_a must be in"),
+    ("points", 1, "points must be an integer in"),
+    ("points", 2.5, "points must be an integer"),
+    ("regime", "transition", "regime must be one of"),
+    ("nodes", 1, "nodes must be an integer"),
+])
+def test_bad_parameters_name_parameter_and_range(field, value, match):
+    with pytest.raises(ValueError, match=match):
+        Parameters(**{field: value})
+
+
+def test_pocket_validates_too():
+    with pytest.raises(ValueError, match="alpha_deg"):
+        pocket(0.5, 120.0)
+    with pytest.raises(ValueError, match="f must be finite"):
+        pocket(math.nan, 0.0)
+
+
+def test_presets():
+    fast = Parameters.preset("fast", f=0.5)
+    assert fast.f == 0.5 and fast.nodes < Parameters().nodes
+    with pytest.raises(ValueError, match="preset must be one of"):
+        Parameters.preset("ultra")
