@@ -44,3 +44,6 @@ clean:
 
 distclean: clean
 	rm -rf $(VENV)
+
+bench: $(STAMP)
+	$(PY) -m incipient.benchmarks --out $(GEN)/bench/benchmarks.json
