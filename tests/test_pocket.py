@@ -119,3 +119,25 @@ def test_load_factors_continuous_in_alpha(f, key):
 @pytest.mark.parametrize("key", ["rolling", "special", "governing"])
 def test_load_factors_continuous_in_f(alpha, key):
     assert_continuous(lambda f: _k(f, alpha, key), 0.3, 1.0)
+
+
+@pytest.mark.parametrize("f,alpha", [(1.0, 0.0), (0.75, 15.0), (0.5, 0.0), (0.5, 15.0), (0.75, -35.0)])
+@pytest.mark.parametrize("mode", ["rolling", "sliding"])
+def test_mechanism_forces_are_in_equilibrium(f, alpha, mode):
+    # the stored contact forces balance the load (K, -1) in force and in moment about G
+    pk = pocket(f, alpha)
+    m = pk.mechanisms[mode]
+    if m.K is None:
+        pytest.skip("no solution")
+    p = pk.pose
+    total = np.array([m.K, -1.0])
+    moment = 0.0
+    for j, (pt, n) in enumerate(((p.contact_down, p.normal_down), (p.contact_up, p.normal_up))):
+        t = np.array([-n[1], n[0]])
+        fv = m.normal[j] * n + m.tangential[j] * t
+        total = total + fv
+        arm = pt - p.centroid
+        moment += arm[0] * fv[1] - arm[1] * fv[0]
+    assert np.allclose(total, 0.0, atol=1e-12) and abs(moment) < 1e-12
+    if mode == "sliding":
+        assert abs(abs(m.tangential[0]) - np.tan(np.radians(15)) * abs(m.normal[0])) < 1e-12

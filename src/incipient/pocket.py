@@ -252,13 +252,15 @@ def sliding(pose: Pose, phi_deg=15.0) -> Mechanism:
         a = np.zeros((3, 3))
         a[:, 2] = [1.0, 0.0, 0.0]  # K enters the x-balance
         ok_slip = True
+        signs = [0.0, 0.0]
         for j, (p, m) in enumerate(((pose.contact_down, pose.normal_down), (pose.contact_up, pose.normal_up))):
             arm = p - g
             t = _perp(m)
             slip = float((v + w * _perp(arm)) @ t)
             if abs(slip) < 1e-12:
                 ok_slip = False
-            force = m - mu * math.copysign(1.0, slip) * t
+            signs[j] = -math.copysign(1.0, slip)
+            force = m + mu * signs[j] * t
             a[:2, j] = force
             a[2, j] = _cross(arm, force)
         if not ok_slip:
@@ -268,15 +270,15 @@ def sliding(pose: Pose, phi_deg=15.0) -> Mechanism:
         except np.linalg.LinAlgError:
             continue
         if sol[2] > 0.0 and (best is None or sol[2] < best[0][2]):
-            best = (sol, v, w)
+            best = (sol, signs)
     if best is None:
         return Mechanism("sliding", None, False, "no sense of sliding on both contacts resists a downstream drag")
-    sol, v, w = best
+    sol, signs = best
     n_a, n_b, k = (float(x) for x in sol)
     ok = n_a >= -_TOL and n_b >= -_TOL
     why = "both normal forces are compressive" if ok else (
         f"it needs a negative normal force (N_A = {n_a:.3g}, N_B = {n_b:.3g} per unit load)")
-    return Mechanism("sliding", k, ok, why, (n_a, n_b), (mu * n_a, mu * n_b))
+    return Mechanism("sliding", k, ok, why, (n_a, n_b), (mu * signs[0] * n_a, mu * signs[1] * n_b))
 
 
 def special_case(pose: Pose, phi_deg=15.0) -> Mechanism:

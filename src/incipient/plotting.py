@@ -1,0 +1,131 @@
+"""Drawing: Shields-diagram panels and the particle in its pocket (no physics here).
+
+Everything drawn comes from the library's results (:func:`incipient.threshold.panel_curves`,
+:func:`incipient.pocket.pocket`); these functions only place it on matplotlib axes.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from matplotlib.patches import Circle
+
+from .reference_curves import reference_band, reference_curves
+
+__all__ = ["MODE_COLORS", "draw_shields_panel", "draw_pocket", "draw_reference"]
+
+MODE_COLORS = {"rolling": "tab:blue", "sliding": "tab:orange", "special": "tab:green"}
+MODE_LABELS = {"rolling": "rolling (r)", "sliding": "sliding (s)", "special": "special case (sc)"}
+
+
+def draw_reference(ax, lines=False):
+    """The experimental reference: the band spanned by four published fits (NOTES.md)."""
+    re = np.geomspace(0.01, 1e4, 400)
+    lo, hi = reference_band(re)
+    ax.fill_between(re, lo, hi, color="0.85", zorder=0, label="published fits (band)")
+    if lines:
+        for name, (x, y) in reference_curves().items():
+            ax.plot(x, y, color="0.55", lw=0.7, zorder=1)
+
+
+def draw_shields_panel(ax, pk, curves, band_curves=None, dem_points=None, title=None):
+    """One panel: the three modes in both regimes, governing mode bold, impossible ones dashed.
+
+    ``band_curves``: the same curves computed with another roughness length, drawn as a shaded
+    band for the turbulent branch of each admissible mode. ``dem_points``: a list of dicts with
+    ``re_star``, ``tau_star`` (and optionally ``tau_star_onset``).
+    """
+    draw_reference(ax)
+    seen = set()
+    for c in curves:
+        color = MODE_COLORS[c.mode]
+        style = "-" if c.admissible else "--"
+        lw = 2.4 if c.governing else 1.2
+        label = None
+        if c.mode not in seen:
+            label = MODE_LABELS[c.mode] + ("" if c.admissible else ", cannot occur") + (
+                ", governing" if c.governing else "")
+            seen.add(c.mode)
+        ax.plot(c.re_star, c.tau_star, style, color=color, lw=lw, label=label, alpha=1.0 if c.admissible else 0.7)
+    if band_curves:
+        for c, c2 in zip(curves, band_curves):
+            if c.regime == "turbulent" and c.admissible and len(c.re_star) and len(c2.re_star):
+                x = np.concatenate([c.re_star, c2.re_star[::-1]])
+                y = np.concatenate([c.tau_star, c2.tau_star[::-1]])
+                ax.fill(x, y, color=MODE_COLORS[c.mode], alpha=0.15, lw=0)
+    if dem_points:
+        x = [p["re_star"] for p in dem_points]
+        y = [p["tau_star"] for p in dem_points]
+        ax.plot(x, y, "ks", ms=5, mfc="white", label="DEM (overpass)", zorder=5)
+        if all("tau_star_onset" in p for p in dem_points):
+            ax.plot(x, [p["tau_star_onset"] for p in dem_points], "k+", ms=6, label="DEM (onset)", zorder=5)
+    ax.axvspan(4, 30, color="0.95", zorder=-1)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlim(1e-2, 3e4)
+    ax.set_ylim(5e-3, 2.0)
+    ax.set_xlabel(r"$Re^*$")
+    ax.set_ylabel(r"$\tau^*$")
+    if not pk.at_rest:
+        lo, hi = pk.hold_range
+        rng = "for no load" if lo is None else f"only for {lo:.2f} ≤ K ≤ {hi:.2f}"
+        ax.text(0.5, 0.5, f"not at rest without flow\n(held {rng})", transform=ax.transAxes,
+                ha="center", va="center", fontsize=10, color="darkred",
+                bbox=dict(boxstyle="round", fc="white", ec="darkred"))
+    if title:
+        ax.set_title(title)
+    ax.grid(True, which="major", lw=0.3, color="0.8")
+    ax.legend(fontsize=7, loc="upper right")
+
+
+def _ellipse_xy(pose, n=241):
+    t = np.linspace(0, 2 * np.pi, n)
+    al = math.radians(pose.alpha_deg)
+    x = np.cos(t) * math.cos(al) - pose.f * np.sin(t) * math.sin(al)
+    y = np.cos(t) * math.sin(al) + pose.f * np.sin(t) * math.cos(al)
+    return pose.centroid[0] + x, pose.centroid[1] + y
+
+
+def draw_pocket(ax, pk, mechanism=None, level_over_d=0.2, scale=0.6):
+    """The pose on its two cylinders, contact normals, and (for a mechanism) its free-body diagram.
+
+    With ``mechanism`` one of 'rolling', 'sliding', 'special', the arrows are the forces at that
+    mechanism's threshold per unit net vertical load: the load (K, -1) at G and the contact forces
+    N m + T t at A and B, as computed by :mod:`incipient.pocket`.
+    """
+    pose = pk.pose
+    r = pose.r_over_a
+    for cx in (-3 * r, -r, r, 3 * r):
+        ax.add_patch(Circle((cx, 0.0), r, fc="0.8", ec="0.3", lw=0.8))
+    x, y = _ellipse_xy(pose)
+    ax.fill(x, y, fc="wheat", ec="saddlebrown", lw=1.2)
+    g = pose.centroid
+    ax.plot(*g, "k.", ms=6)
+    ax.annotate("G", g, xytext=(4, 4), textcoords="offset points", fontsize=8)
+    level = r - level_over_d * 2 * r
+    ax.axhline(level, color="tab:cyan", lw=0.8, ls=":")
+    for name, p in (("A", pose.contact_down), ("B", pose.contact_up)):
+        ax.plot(*p, "ko", ms=3)
+        ax.annotate(name, p, xytext=(4 if name == "A" else -10, -10), textcoords="offset points", fontsize=8)
+    kw = dict(head_width=0.06, length_includes_head=True)
+    if mechanism is not None:
+        m = pk.mechanisms[mechanism]
+        if m.K is not None:
+            ax.arrow(g[0], g[1], scale * m.K, 0.0, color="tab:red", **kw)
+            ax.arrow(g[0], g[1], 0.0, -scale, color="tab:purple", **kw)
+            for j, (p, n_vec) in enumerate(((pose.contact_down, pose.normal_down), (pose.contact_up, pose.normal_up))):
+                t_vec = np.array([-n_vec[1], n_vec[0]])
+                fvec = m.normal[j] * n_vec + m.tangential[j] * t_vec
+                if np.hypot(*fvec) > 1e-9:
+                    ax.arrow(p[0] - scale * fvec[0], p[1] - scale * fvec[1], scale * fvec[0], scale * fvec[1],
+                             color="k", **kw)
+        ax.set_title(f"{mechanism}: K = {'none' if m.K is None else f'{m.K:.3f}'}"
+                     + ("" if m.admissible else " (cannot occur)"), fontsize=9)
+    else:
+        for p, n_vec in ((pose.contact_down, pose.normal_down), (pose.contact_up, pose.normal_up)):
+            ax.plot([p[0], p[0] + 0.7 * n_vec[0]], [p[1], p[1] + 0.7 * n_vec[1]], color="0.4", lw=0.8, ls="--")
+    ax.set_aspect("equal")
+    ax.set_xlim(-2.6 * r - 0.2, 2.6 * r + 0.2)
+    ax.set_ylim(-0.3 * r, max(g[1] + 1.4, 2.0 * r))
+    ax.axis("off")
