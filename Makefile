@@ -14,8 +14,12 @@ PANEL_NB := notebooks/panel.ipynb
 GEN := book/_generated
 FS := 1.0 0.75 0.5
 ALPHAS := 0 15 35
-PANELS := $(foreach f,$(FS),$(foreach a,$(ALPHAS),$(GEN)/panels/f$(f)_a$(a)/panel.ipynb))
-DEM ?= true
+EXTRA_PANELS ?=
+PANEL_NAMES := $(foreach f,$(FS),$(foreach a,$(ALPHAS),f$(f)_a$(a))) $(EXTRA_PANELS)
+PANELS := $(foreach p,$(PANEL_NAMES),$(GEN)/panels/$(p)/panel.ipynb)
+# DEM points on the panels (True/False); JOBS: parallel panel runs under `make book`.
+DEM ?= False
+JOBS ?= 2
 
 .PHONY: all setup test check book figures bench clean distclean
 
@@ -34,6 +38,29 @@ $(STAMP): environment.txt pyproject.toml
 
 test: $(STAMP)
 	$(BIN)/pytest -q
+
+# One panel: rerun when its parameters, the notebook or the library change. papermill writes a
+# temporary notebook that is renamed at the end, so an interrupted run keeps the previous result.
+$(GEN)/panels/%/panel.ipynb: notebooks/params/%.yaml $(PANEL_NB) $(SRC) | $(STAMP)
+	@mkdir -p $(@D)
+	@echo "panel $*"
+	cd $(@D) && $(CURDIR)/$(BIN)/papermill --log-level WARNING --no-progress-bar $(CURDIR)/$(PANEL_NB) \
+	    panel.tmp.ipynb -f $(CURDIR)/$< -p out_dir . -p dem $(DEM) && mv panel.tmp.ipynb panel.ipynb
+
+figures: $(PANELS)
+
+# Book pages are executed with jupyter-cache, which keys on a page's code only: clear it when the
+# library changes, so that no page shows numbers from an older library.
+$(GEN)/.src-stamp: $(SRC)
+	@mkdir -p $(@D)
+	rm -rf book/_build/.jupyter_cache
+	touch $@
+
+book: $(STAMP)
+	$(MAKE) -j$(JOBS) figures
+	$(MAKE) $(GEN)/.src-stamp
+	$(BIN)/jupyter-book build book -W -n --keep-going
+	@echo "book: book/_build/html/index.html"
 
 # The slow tests, the full book and the offline-rendering browser check.
 check: $(STAMP) book
