@@ -64,6 +64,8 @@ book: $(STAMP)
 
 # The slow tests, the full book and the offline-rendering browser check.
 check: $(STAMP) book
+	command -v chromium >/dev/null && command -v chromedriver >/dev/null || \
+	    (apt-get update -qq && apt-get install -y -qq chromium chromium-driver >/dev/null)
 	$(BIN)/pytest -q -m "slow or not slow"
 
 clean:

@@ -1,0 +1,63 @@
+"""The built book reads offline: headless Chromium finds rendered equations and the nine figures loaded.
+
+Slow (needs `make book` and Debian's chromium + chromium-driver): run by `make check`.
+"""
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+pytestmark = pytest.mark.slow
+
+HTML = Path(__file__).resolve().parents[1] / "book" / "_build" / "html"
+
+
+@pytest.fixture(scope="module")
+def driver():
+    webdriver = pytest.importorskip("selenium.webdriver")
+    from selenium.webdriver.chrome.service import Service
+
+    chromium, chromedriver = shutil.which("chromium"), shutil.which("chromedriver")
+    if not (chromium and chromedriver):
+        pytest.fail("Debian's chromium and chromium-driver are needed (make check installs them)")
+    if not (HTML / "intro.html").exists():
+        pytest.fail("the book is not built: run make book")
+    opts = webdriver.ChromeOptions()
+    opts.binary_location = chromium
+    for flag in ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                 "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                 "--allow-file-access-from-files"):
+        opts.add_argument(flag)
+    d = webdriver.Chrome(service=Service(chromedriver), options=opts)
+    yield d
+    d.quit()
+
+
+def _wait(driver, script, timeout=30):
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    return WebDriverWait(driver, timeout).until(lambda d: d.execute_script(script))
+
+
+def test_equations_render_offline(driver):
+    for page in ("hydrodynamics.html", "threshold.html", "pocket.html"):
+        driver.get((HTML / page).as_uri())
+        # MathJax 3 from _static replaces each equation by an mjx-container element
+        n = _wait(driver, "return document.querySelectorAll('mjx-container').length")
+        assert n >= 3, page
+        src = driver.execute_script("return [...document.scripts].map(s => s.src).join(' ')")
+        assert "_static/mathjax/tex-chtml.js" in src and "cdn" not in src.lower()
+
+
+def test_all_nine_figures_load(driver):
+    loaded = 0
+    for page in ("figure6.html", "figure7.html", "figure8.html"):
+        driver.get((HTML / page).as_uri())
+        _wait(driver, "return document.readyState === 'complete'")
+        imgs = driver.execute_script(
+            "return [...document.images].filter(i => i.src.includes('shields')).map(i => [i.complete, i.naturalWidth])")
+        assert len(imgs) == 3, page
+        assert all(c and w > 100 for c, w in imgs), page
+        loaded += len(imgs)
+    assert loaded == 9
