@@ -9,7 +9,11 @@ factors ``lam`` (a height) and ``Lam`` (a number) are computed here once per pos
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+
+from ._jit import jit, ufunc
 
 from .validation import check_int, check_positive, check_range
 
@@ -24,6 +28,7 @@ __all__ = [
     "turbulent_factor",
     "mean_velocity_laminar",
     "mean_velocity_turbulent",
+    "gauss_nodes",
 ]
 
 
@@ -40,6 +45,17 @@ def velocity_turbulent(y, u_star, y0, kappa=KAPPA):
     return u
 
 
+@ufunc("float64(float64, float64)")
+def _laminar_height(delta_star, p_y):
+    # scalar kernel of laminar_height (also called by the DEM's force kernel)
+    h = 0.5 * p_y
+    yc = delta_star + h
+    u0 = min(1.0, max(-1.0, -yc / h))
+    root = math.sqrt(1.0 - u0 * u0)
+    area = 0.5 * math.pi - u0 * root - math.asin(u0)
+    return (yc * area + 2.0 / 3.0 * h * root**3) / math.pi
+
+
 def laminar_height(delta_star, p_y):
     """Effective height lam such that the mean laminar velocity is V = u*^2 lam / nu (Eq. 7).
 
@@ -52,14 +68,26 @@ def laminar_height(delta_star, p_y):
     ``lam = [yc (pi/2 - u0 sqrt(1-u0^2) - arcsin u0) + 2h/3 (1-u0^2)^(3/2)] / pi``.
     """
     p_y = check_positive("p_y", p_y, "m")
-    delta_star = np.asarray(delta_star, dtype=float)
+    return _laminar_height(np.asarray(delta_star, dtype=float), p_y)
+
+
+@jit
+def _turbulent_factor(delta_star, p_y, y0, kappa, x, w):
+    # scalar kernel of turbulent_factor: Gauss-Legendre nodes x, weights w on [-1, 1]
     h = 0.5 * p_y
     yc = delta_star + h
-    u0 = np.clip(-yc / h, -1.0, 1.0)
-    root = np.sqrt(1.0 - u0**2)
-    area = 0.5 * np.pi - u0 * root - np.arcsin(u0)  # in units of b h
-    moment = 2.0 / 3.0 * h * root**3  # in units of b h
-    return (yc * area + moment) / np.pi
+    eps = max(delta_star, y0)
+    if eps >= yc + h:
+        return 0.0
+    theta0 = math.acos(min(1.0, max(-1.0, (yc - eps) / h)))
+    half = 0.5 * (math.pi - theta0)
+    total = 0.0
+    for k in range(x.shape[0]):
+        theta = theta0 + half * (x[k] + 1.0)
+        y = yc - h * math.cos(theta)
+        st = math.sin(theta)
+        total += w[k] * math.log(max(y, y0) / y0) * st * st
+    return 2.0 / (math.pi * kappa) * half * total
 
 
 def turbulent_factor(delta_star, p_y, y0, kappa=KAPPA, nodes: int = 48):
@@ -72,19 +100,14 @@ def turbulent_factor(delta_star, p_y, y0, kappa=KAPPA, nodes: int = 48):
     """
     p_y = check_positive("p_y", p_y, "m")
     y0 = check_positive("y0", y0, "m")
+    x, w = gauss_nodes(nodes)
+    return float(_turbulent_factor(float(delta_star), float(p_y), float(y0), float(kappa), x, w))
+
+
+def gauss_nodes(nodes: int):
+    """Gauss-Legendre nodes and weights on [-1, 1] (validated count)."""
     nodes = check_int("nodes", nodes, 2, 10000)
-    h = 0.5 * p_y
-    yc = float(delta_star) + h
-    eps = max(float(delta_star), y0)
-    if eps >= yc + h:
-        return 0.0
-    theta0 = np.arccos(np.clip((yc - eps) / h, -1.0, 1.0))
-    x, w = np.polynomial.legendre.leggauss(nodes)
-    half = 0.5 * (np.pi - theta0)
-    theta = theta0 + half * (x + 1.0)
-    y = yc - h * np.cos(theta)
-    integrand = np.log(np.maximum(y, y0) / y0) * np.sin(theta) ** 2
-    return float(2.0 / (np.pi * kappa) * half * np.dot(w, integrand))
+    return np.polynomial.legendre.leggauss(nodes)
 
 
 def mean_velocity_laminar(u_star, nu, delta_star, p_y):

@@ -8,7 +8,11 @@ three numbers ``(A, B, C)``. That makes Eq. 9 a polynomial in sqrt(V) (see
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+
+from ._jit import jit, ufunc
 
 from .geometry import sphericities
 from .validation import check_alpha, check_positive, check_shape
@@ -21,6 +25,9 @@ __all__ = [
     "lift_ratio",
     "lift_coefficient",
     "fluid_forces",
+    "blend_weight",
+    "drag_times_v2",
+    "drag_lift_kernel",
 ]
 
 
@@ -45,13 +52,46 @@ def drag_terms_broadside(f):
     return (8.0 / np.sqrt(phi_c) + 16.0 / np.sqrt(phi), 3.0 / phi**0.75, _newton_term(phi) / phi_l)
 
 
+@ufunc("float64(float64)")
+def blend_weight(alpha_rad):
+    """Weight sin^3|alpha| of the broadside drag in Eq. 3 (alpha in radians)."""
+    return abs(math.sin(alpha_rad)) ** 3
+
+
+@ufunc("float64(float64)")
+def _lift_ratio(alpha_rad):
+    # sin^2 alpha cos alpha with |alpha| (Eq. 5)
+    s = math.sin(abs(alpha_rad))
+    return s * s * math.cos(abs(alpha_rad))
+
+
+@ufunc("float64(float64, float64, float64, float64, float64, float64)")
+def drag_times_v2(v, d_eq, A, B, C, nu):
+    """C_d V^2 for ``C_d = A/Re + B/sqrt(Re) + C``, ``Re = V d_eq/nu``, written without dividing by
+    Re so that V = 0 is regular: ``A nu/d V + B sqrt(nu/d) V^1.5 + C V^2``."""
+    return A * nu / d_eq * v + B * math.sqrt(nu / d_eq) * v**1.5 + C * v * v
+
+
+@jit
+def drag_lift_kernel(v, d_eq, axial, broadside, alpha_rad, rho_f, nu):
+    """Drag and lift magnitudes (Eq. 2) at mean velocity ``v``: the scalar kernel behind
+    :func:`fluid_forces`, called by the DEM at the particle's current inclination.
+    ``axial`` and ``broadside`` are the (A, B, C) of Eq. 4 (:func:`drag_terms_axial`, ...)."""
+    wgt = blend_weight(alpha_rad)
+    A = axial[0] + (broadside[0] - axial[0]) * wgt
+    B = axial[1] + (broadside[1] - axial[1]) * wgt
+    C = axial[2] + (broadside[2] - axial[2]) * wgt
+    drag = 0.5 * 0.25 * math.pi * d_eq * d_eq * rho_f * drag_times_v2(v, d_eq, A, B, C, nu)
+    return drag, drag * _lift_ratio(alpha_rad)
+
+
 def drag_terms(f, alpha_deg):
     """Coefficients (A, B, C) of the inclined drag C_d^alpha (Eq. 3).
 
     ``C_d^alpha = C_d^0 + (C_d^90 - C_d^0) sin^3|alpha|`` (Rosendahl 2000). Only |alpha| enters
     the hydrodynamics (NOTES.md), so that the blend weight stays in [0, 1].
     """
-    w = np.abs(np.sin(np.radians(check_alpha(alpha_deg)))) ** 3
+    w = blend_weight(np.radians(check_alpha(alpha_deg)))
     t0 = drag_terms_axial(f)
     t90 = drag_terms_broadside(f)
     return tuple(c0 + (c90 - c0) * w for c0, c90 in zip(t0, t90))
@@ -66,8 +106,7 @@ def drag_coefficient(re, f, alpha_deg):
 
 def lift_ratio(alpha_deg):
     """C_l / C_d = sin^2 alpha cos alpha (Eq. 5), with |alpha| (>= 0 for |alpha| <= 90)."""
-    al = np.radians(np.abs(check_alpha(alpha_deg)))
-    return np.sin(al) ** 2 * np.cos(al)
+    return _lift_ratio(np.radians(check_alpha(alpha_deg)))
 
 
 def lift_coefficient(re, f, alpha_deg):
@@ -93,7 +132,5 @@ def fluid_forces(v, d_eq, f, alpha_deg, rho_f, nu):
         raise ValueError(f"v (mean velocity) must be finite and >= 0 m/s, got {v!r}")
     A, B, C = drag_terms(f, alpha_deg)
     s_ep = 0.25 * np.pi * d_eq**2
-    # C_d V^2 written without dividing by Re, so that V = 0 is regular.
-    cd_v2 = A * nu / d_eq * v + B * np.sqrt(nu / d_eq) * v**1.5 + C * v**2
-    drag = 0.5 * s_ep * rho_f * cd_v2
+    drag = 0.5 * s_ep * rho_f * drag_times_v2(v, d_eq, A, B, C, nu)
     return drag, drag * lift_ratio(alpha_deg)

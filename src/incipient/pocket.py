@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import linprog
 
+from .ellipse import support_point
 from .validation import check_alpha, check_range, check_shape
 
 __all__ = [
@@ -64,19 +65,10 @@ def _perp(u):
 
 
 def ellipse_support(psi, f, alpha):
-    """Boundary point and radius of curvature of the ellipse where its outward normal is ``psi``.
-
-    For the ellipse of semi-axes 1 and f centred at the origin, major axis at ``alpha`` (radians),
-    the point with outward normal ``(cos psi, sin psi)`` is
-    ``p = R(alpha) (cos s, f^2 sin s) / sqrt(cos^2 s + f^2 sin^2 s)`` with ``s = psi - alpha``, and
-    the radius of curvature there is ``f^2 / (cos^2 s + f^2 sin^2 s)^(3/2)``.
-    """
-    s = psi - alpha
-    q = math.cos(s) ** 2 + (f * math.sin(s)) ** 2
-    rq = math.sqrt(q)
-    px, py = math.cos(s) / rq, f * f * math.sin(s) / rq
-    ca, sa = math.cos(alpha), math.sin(alpha)
-    return np.array([ca * px - sa * py, sa * px + ca * py]), f * f / (q * rq)
+    """Boundary point (array) and radius of curvature of the particle (semi-axes 1, f, turned by
+    ``alpha`` radians) where its outward normal is ``psi``; see :func:`incipient.ellipse.support_point`."""
+    x, y, rho = support_point(psi, 1.0, f, alpha)
+    return np.array([x, y]), rho
 
 
 @dataclass(frozen=True)

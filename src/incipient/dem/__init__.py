@@ -1,0 +1,5 @@
+"""The implicit 2-D discrete element method of the paper's Section 3 (ellipses on a cylinder bed)."""
+
+from .scene import EFFECTS, Body, Fluid, Scene, State
+
+__all__ = ["Body", "Fluid", "Scene", "State", "EFFECTS"]

@@ -1,0 +1,86 @@
+"""The shipped scenes: the pocket (Fig. 1 right), the bed (Fig. 1 left) and small ones for tests."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..parameters import Parameters
+from ..pocket import rest_pose
+from ..validation import check_int, check_positive
+from .scene import Body, Fluid, Scene
+
+__all__ = ["pocket_scene", "bed_scene", "free_fall_scene", "bounce_scene", "resting_scene", "fluid_for"]
+
+STATIC_LOAD_EFFECTS = ("gravity", "buoyancy", "normal_contact", "friction", "load")
+FLOW_EFFECTS = ("gravity", "buoyancy", "drag", "lift", "normal_contact", "friction")
+
+
+def fluid_for(params: Parameters, a: float, regime: str, nu: float | None = None, nodes: int = 16) -> Fluid:
+    """The Fluid of a panel at size a: the same virtual level and roughness as the analytic model."""
+    r = params.r_over_a * a
+    level = r - params.level_over_d * 2.0 * r  # cylinder centres at y = 0
+    if nu is None:
+        nu = params.nu_low_re if regime == "laminar" else params.nu
+    return Fluid(rho_f=params.rho_f, nu=nu, regime=regime, level_y=level, y0=params.z0_over_r * r,
+                 kappa=params.kappa, nodes=nodes)
+
+
+def pocket_scene(params: Parameters, a: float, effects=STATIC_LOAD_EFFECTS, fluid: Fluid | None = None, **scene_kw):
+    """One particle (f, alpha) of major semi-axis a at rest on two fixed cylinders, plus the next one
+    downstream to land on: the paper's Fig. 1 right. The particle starts at the analytic rest pose.
+
+    ``scene_kw`` go to :class:`Scene` (dt, k_n, k_t, integrator, ...); the friction angle is the
+    panel's ``phi_deg``.
+    """
+    a = check_positive("a", a, "m")
+    pose = rest_pose(params.f, params.alpha_deg, params.r_over_a)
+    r = params.r_over_a * a
+    bodies = [Body(a, params.f * a, float(pose.centroid[0]) * a, float(pose.centroid[1]) * a,
+                   math.radians(params.alpha_deg), rho_s=params.rho_s)]
+    for cx in (-1.0, 1.0, 3.0):
+        bodies.append(Body(r, r, cx * r, 0.0, 0.0, static=True, loaded=False))
+    scene_kw.setdefault("phi_deg", params.phi_deg)
+    scene_kw.setdefault("g", params.g)
+    if fluid is None and any(e in effects for e in ("drag", "lift", "buoyancy")):
+        fluid = Fluid(rho_f=params.rho_f)
+    return Scene(bodies, effects, fluid=fluid, **scene_kw)
+
+
+def bed_scene(n_particles: int, a: float = 1e-3, f: float = 0.6, seed: int = 0, n_cylinders: int | None = None,
+              effects=("gravity", "normal_contact", "friction", "walls"), **scene_kw):
+    """A row of fixed cylinders (radius a) between two walls with ``n_particles`` randomly oriented
+    ellipses just above it (Fig. 1 left), placed without overlap; ``seed`` fixes the orientations."""
+    n_particles = check_int("n_particles", n_particles, 1)
+    a = check_positive("a", a, "m")
+    rng = np.random.default_rng(seed)
+    n_cyl = n_cylinders or n_particles + 1
+    bodies = [Body(a, a, (2 * k + 1) * a, 0.0, static=True, loaded=False) for k in range(n_cyl)]
+    width = 2 * a * n_cyl
+    spacing = width / n_particles
+    for k in range(n_particles):
+        theta = float(rng.uniform(-math.pi / 2, math.pi / 2))
+        bodies.append(Body(a, f * a, (k + 0.5) * spacing, 2.05 * a + a, theta, loaded=False))
+    walls = ((0.0, 1.0), (width, -1.0))
+    return Scene(bodies, effects, walls=walls, **scene_kw)
+
+
+def free_fall_scene(a=1e-3, f=0.5, y=1.0, **scene_kw):
+    """One ellipse falling under gravity alone (the exact solution is y0 - g t^2 / 2)."""
+    return Scene([Body(a, f * a, 0.0, y, 0.3)], ("gravity",), **scene_kw)
+
+
+def bounce_scene(a=1e-3, f=0.6, height=0.5e-3, theta=0.4, **scene_kw):
+    """An ellipse dropped into the pocket of two fixed cylinders between two walls, without friction:
+    the energy test (the walls keep it bouncing in the pocket)."""
+    r = a
+    bodies = [Body(r, r, -r, 0.0, static=True), Body(r, r, r, 0.0, static=True),
+              Body(a, f * a, 0.1 * a, 1.8 * r + a + height, theta)]
+    walls = ((-2.0 * r, 1.0), (2.0 * r, -1.0))
+    return Scene(bodies, ("gravity", "normal_contact", "walls"), walls=walls, **scene_kw)
+
+
+def resting_scene(params: Parameters, a=1e-3, **scene_kw):
+    """The pocket without flow or load: a particle that must stay at rest (no creep)."""
+    return pocket_scene(params, a, effects=("gravity", "buoyancy", "normal_contact", "friction"), **scene_kw)
