@@ -71,7 +71,7 @@ def external_forces(q, dyn, a, b, mass, vol, deq, axial, broad, loaded, par, gx,
             out[i, 1] -= mass[i] * g
         if flags & BUOYANCY:
             out[i, 1] += rho_f * g * vol[i]
-        if (flags & (DRAG | LIFT)) and a[i] != b[i] and loaded[i]:
+        if (flags & (DRAG | LIFT)) and loaded[i]:
             drag, lift = fluid_force(i, q, a, b, deq, axial, broad, par, gx, gw, u_star, flags, counters)
             out[i, 0] += drag
             out[i, 1] += lift
@@ -300,28 +300,42 @@ def _contact_forces(m, geo0, geo1, q0, q1, mass, inertia, didx, xi0, par, flags,
             cap = mu * kn * max(-g1, 0.0)
             terms[nt, 1] = bi
             terms[nt, 2] = bj
-            if abs(t1) <= cap:
+            if abs(t1) <= cap:  # stick: the spring at its mean force over the step
+                tbar = 0.5 * (t0 + t1)
                 terms[nt, 0] = 0.25 * kt * dt * dt
                 for k in range(6):
                     terms[nt, 3 + k] = gt[k]
                     terms[nt, 9 + k] = gt[k]
                 nt += 1
             else:
+                # slip (return mapping): elastic part at the spring's mean force, plastic slip at the
+                # capped force, so that friction never adds energy:
+                # T ds = (t0 + t1)/2 dse + t1 (ds - dse),  dse = (t1 - t0)/K_T
                 sgn = 1.0 if t1 > 0.0 else -1.0
                 t1 = sgn * cap
+                dse = (t1 - t0) / kt
+                if abs(ds) > 1e-3 * abs(dse):
+                    tbar = t1 - (t1 - t0) ** 2 / (2.0 * kt * ds)
+                    d_ds = (t1 - t0) ** 2 / (2.0 * kt * ds * ds)
+                    d_t1 = 1.0 - (t1 - t0) / (kt * ds)
+                else:
+                    tbar = 0.5 * (t0 + t1)
+                    d_ds = 0.0
+                    d_t1 = 0.5
+                terms[nt, 0] = 0.5 * dt * dt * d_ds
+                for k in range(6):
+                    terms[nt, 3 + k] = gt[k]
+                    terms[nt, 9 + k] = gt[k]
+                nt += 1
                 if g1 < 0.0:
-                    terms[nt, 0] = -0.25 * sgn * mu * kn * dt * dt
+                    terms[nt, 0] = -0.5 * dt * dt * d_t1 * sgn * mu * kn
+                    terms[nt, 1] = bi
+                    terms[nt, 2] = bj
                     for k in range(6):
                         terms[nt, 3 + k] = gt[k]
                         terms[nt, 9 + k] = geo1[c, 1 + k]
                     nt += 1
             xi1[c] = t1 / kt if g1 < 0.0 else 0.0
-            # the mean friction force over the step: elastic part at the spring's mean force, plastic
-            # slip at the capped force, so that friction never adds energy (return mapping)
-            tbar = 0.5 * (t0 + t1)
-            dse = (t1 - t0) / kt
-            if abs(ds) > 1e-3 * abs(dse) and abs(t0 + kt * ds - t1) > 0.0:
-                tbar = (0.5 * (t0 + t1) * dse + t1 * (ds - dse)) / ds
             for k in range(3):
                 if not is_wall and didx[bi] >= 0:
                     fout[bi, k] -= tbar * gt[k]
@@ -524,7 +538,7 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
     w = v.copy()
     q1 = q.copy()
     xi1 = np.zeros(m)
-    terms = np.zeros((2 * m + 1, 15))
+    terms = np.zeros((3 * m + 1, 15))
     nterm = np.zeros(1, dtype=np.int64)
     f = np.zeros((n, 3))
     rhs = np.empty(ndof)
@@ -770,9 +784,10 @@ def advance(implicit, q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, bro
 
 @jit
 def run(implicit, q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, loaded, walls_x, walls_nx,
-        par, gx, gw, flags, counters, ckeys, cxi, cpsi, cn, n_steps, u0, u_rate, k0, k_rate, watch, x_stop,
-        onset_dist, onset_rot, stride, record, max_depth):
-    """Advance up to ``n_steps`` steps with ramps ``u* = u0 + u_rate t`` and ``K = k0 + k_rate t``.
+        par, gx, gw, flags, counters, ckeys, cxi, cpsi, cn, n_steps, u0, u_rate, u_max, k0, k_rate, k_max, watch,
+        x_stop, onset_dist, onset_rot, stride, record, max_depth):
+    """Advance up to ``n_steps`` steps with ramps ``u* = min(u0 + u_rate t, u_max)`` and
+    ``K = min(k0 + k_rate t, k_max)`` (a load ramped up and then held avoids the ringing of a sudden load).
 
     Body ``watch`` (>= 0) is watched: the first step where its centroid moved ``onset_dist`` or turned
     ``onset_rot`` from its start is the onset; the run stops when its centroid passes ``x_stop``
@@ -789,8 +804,8 @@ def run(implicit, q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
     for s in range(n_steps):
         t = (s + 0.5) * dt
         ok = advance(implicit, q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, loaded, walls_x,
-                     walls_nx, par, gx, gw, flags, counters, ckeys, cxi, cpsi, cn, dt, u0 + u_rate * t,
-                     k0 + k_rate * t, max_depth)
+                     walls_nx, par, gx, gw, flags, counters, ckeys, cxi, cpsi, cn, dt, min(u0 + u_rate * t, u_max),
+                     min(k0 + k_rate * t, k_max), max_depth)
         if not ok:
             return 2, s, onset, rows
         if watch >= 0:

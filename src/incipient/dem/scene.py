@@ -249,9 +249,11 @@ class Scene:
             st.t += dt
         return bool(ok)
 
-    def run(self, st: State, n_steps: int, *, u_star=0.0, u_rate=0.0, load_k=0.0, load_rate=0.0, watch=-1,
-            x_stop=math.inf, onset_dist=math.inf, onset_rot=math.inf, stride=0, max_rows=0):
-        """Advance ``n_steps`` in one jitted loop (ramps, onset and overpass detection, a record).
+    def run(self, st: State, n_steps: int, *, u_star=0.0, u_rate=0.0, u_max=math.inf, load_k=0.0, load_rate=0.0,
+            load_max=math.inf, watch=-1, x_stop=math.inf, onset_dist=math.inf, onset_rot=math.inf, stride=0,
+            max_rows=0):
+        """Advance ``n_steps`` in one jitted loop (ramps held at a maximum, onset and overpass detection,
+        a record). Ramps are ``value(t) = min(start + rate t, max)`` with t counted from the state's time.
 
         Returns a dict with ``status`` ('steps', 'overpass', 'failed', 'escaped'), ``steps``,
         ``onset_step`` (or None) and ``record`` (rows t, x, y, theta, kinetic energy, contacts).
@@ -259,8 +261,9 @@ class Scene:
         n_steps = check_int("n_steps", n_steps, 0)
         record = np.zeros((max(max_rows, 1), 6))
         status, steps, onset, rows = kr.run(self.integrator == "implicit", *self._args(st), n_steps,
-                                            float(u_star) + float(u_rate) * st.t, float(u_rate),
+                                            float(u_star) + float(u_rate) * st.t, float(u_rate), float(u_max),
                                             float(load_k) + float(load_rate) * st.t, float(load_rate),
+                                            float(load_max),
                                             int(watch), float(x_stop), float(onset_dist), float(onset_rot),
                                             int(stride), record, self.max_depth)
         st.t += steps * self.dt

@@ -1,0 +1,174 @@
+"""DEM threshold of motion: the smallest load at which the particle leaves its pocket (Section 4.1).
+
+Method: bisection on the load with runs at a fixed load, not one slow ramp. A run starts from the analytic
+rest pose, holds the load (a horizontal force at the centroid, or a flow of friction velocity u*)
+for ``duration`` and reports whether the particle moved (onset: its centroid moved ``0.01 a`` or it
+turned ``0.01 rad``) and whether it overpassed (its centroid passed the centre of the downstream
+cylinder: the paper's criterion). Both are monotone in the load, so two bisections give two
+thresholds, onset and overpass, to a relative tolerance ``rtol``. A run at fixed load has no lag; its
+only bias is that a load a hair above the threshold moves the particle too slowly to pass within
+``duration`` (see the accuracy chapter for what duration and tolerance cost).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..geometry import equivalent_diameter
+from ..parameters import Parameters
+from ..pocket import pocket
+from ..validation import check_choice, check_positive, check_range
+from .scenes import FLOW_EFFECTS, STATIC_LOAD_EFFECTS, fluid_for, pocket_scene
+
+__all__ = ["DemThreshold", "static_threshold", "flow_threshold", "run_once"]
+
+
+@dataclass
+class DemThreshold:
+    """Result of one DEM threshold search (numbers per unit net vertical load for a static load)."""
+
+    load: str
+    onset: float | None
+    overpass: float | None
+    at_rest: bool
+    mechanism: str
+    turned_deg: float | None
+    contacts_at_onset: int | None
+    steps: int
+    seconds: float
+    failed_runs: int
+
+    def as_dict(self) -> dict:
+        return dict(self.__dict__)
+
+
+def run_once(scene, value, load, a, x_stop, duration_steps, record=False):
+    """One run at a fixed load ``value`` (K for 'static', u* for 'flow'). Returns the run's dict."""
+    st = scene.state()
+    kw = dict(watch=0, x_stop=x_stop, onset_dist=0.01 * a, onset_rot=0.01)
+    if record:
+        kw.update(stride=max(1, duration_steps // 400), max_rows=401)
+    # ramp up over the first quarter of the run, then hold: a sudden load would ring
+    rate = value / (0.25 * duration_steps * scene.dt)
+    if load == "static":
+        out = scene.run(st, duration_steps, load_rate=rate, load_max=value, **kw)
+    else:
+        out = scene.run(st, duration_steps, u_rate=rate, u_max=value, **kw)
+    out["state"] = st
+    return out
+
+
+def _bisect(scene, load, a, x_stop, steps, hi0, rtol, want):
+    """Smallest value at which ``want`` ('onset' or 'overpass') happens, by bracketing and bisection."""
+    lo, hi = 0.0, hi0
+    total = 0
+    failed = 0
+    for _ in range(40):  # grow the bracket until it happens
+        r = run_once(scene, hi, load, a, x_stop, steps)
+        total += r["steps"]
+        failed += r["status"] == "failed"
+        if (r["onset_step"] is not None) if want == "onset" else r["status"] == "overpass":
+            break
+        lo, hi = hi, 2.0 * hi
+    else:
+        return None, total, failed, None
+    last = r
+    while hi - lo > rtol * hi:
+        mid = 0.5 * (lo + hi)
+        r = run_once(scene, mid, load, a, x_stop, steps)
+        total += r["steps"]
+        failed += r["status"] == "failed"
+        if (r["onset_step"] is not None) if want == "onset" else r["status"] == "overpass":
+            hi, last = mid, r
+        else:
+            lo = mid
+    return hi, total, failed, last
+
+
+def _describe(params, a, onset_run, overpass_run):
+    """Mechanism seen: which contacts were kept at onset and how far the particle turned to pass."""
+    if overpass_run is None:
+        return "no overpass", None, None
+    th0 = math.radians(params.alpha_deg)
+    turned = math.degrees(float(overpass_run["state"].q[0, 2]) - th0)
+    contacts = None
+    if onset_run is not None:
+        st = onset_run["state"]
+        contacts = int(st.n_contacts[0] and np.sum(st.xi[: st.n_contacts[0]] != 0.0))
+    rec = overpass_run.get("record")
+    return ("turned %.1f deg while passing" % turned), turned, contacts
+
+
+def _search(params, a, load, scene, hi0, rtol, duration):
+    t0 = time.perf_counter()
+    r = params.r_over_a * a
+    steps = max(400, int(math.ceil(duration * math.sqrt(a / params.g) / scene.dt)))
+    pk = pocket(params.f, params.alpha_deg, params.phi_deg, params.r_over_a)
+    rest = run_once(scene, 0.0, load, a, r, steps)
+    at_rest = rest["onset_step"] is None and rest["status"] != "overpass"
+    if not at_rest:
+        return DemThreshold(load, None, None, False, "not at rest without load" +
+                            ("" if not pk.at_rest else " (the analytic statics says it is)"),
+                            None, None, rest["steps"], time.perf_counter() - t0, int(rest["status"] == "failed"))
+    onset, n1, f1, onset_run = _bisect(scene, load, a, r, steps, hi0, rtol, "onset")
+    over, n2, f2, over_run = _bisect(scene, load, a, r, steps, hi0, rtol, "overpass")
+    # the mechanism: rerun at the overpass load with a record of the passage
+    mech, turned, contacts = "no overpass", None, None
+    if over is not None:
+        rec_run = run_once(scene, over, load, a, r, steps, record=True)
+        onset_run = onset_run or rec_run
+        rows = rec_run["record"]
+        turned = math.degrees(float(rec_run["state"].q[0, 2]) - math.radians(params.alpha_deg))
+        k_on = rec_run["onset_step"]
+        contacts = None
+        if k_on is not None and len(rows):
+            stride = max(1, steps // 400)
+            i = min(len(rows) - 1, max(0, k_on // stride))
+            contacts = int(rows[i, 5])
+        kept = {None: "", 1: "one contact kept (B lost)", 2: "both contacts kept"}.get(contacts, f"{contacts} contacts")
+        mech = f"{kept}, turned {turned:+.1f} deg to pass".lstrip(", ")
+    return DemThreshold(load, onset, over, True, mech, turned, contacts, rest["steps"] + n1 + n2,
+                        time.perf_counter() - t0, int(rest["status"] == "failed") + f1 + f2)
+
+
+def static_threshold(params: Parameters, a: float, rtol: float = 1e-3, duration: float = 200.0, **scene_kw):
+    """Load factors ``K = F / (W - lift)`` (no flow, so lift = 0) at onset and at overpass.
+
+    ``duration`` is the length of each fixed-load run in units of sqrt(a/g) (at least 400 steps).
+    Returns a :class:`DemThreshold` with ``onset`` = K_onset and ``overpass`` = K_overpass.
+    """
+    a = check_positive("a", a, "m")
+    check_range("rtol", rtol, 1e-9, 0.5)
+    scene = pocket_scene(params, a, effects=STATIC_LOAD_EFFECTS, **scene_kw)
+    return _search(params, a, "static", scene, 0.5, rtol, duration)
+
+
+def flow_threshold(params: Parameters, a: float, regime: str = "turbulent", rtol: float = 1e-3,
+                   duration: float = 200.0, nu: float | None = None, nodes: int = 16, **scene_kw):
+    """Friction velocity u* at onset and at overpass under the flow (drag, lift, submerged weight).
+
+    The fluid forces are the analytic library's (Eqs. 2-8) at the particle's current pose. Returns a
+    :class:`DemThreshold` (``onset``, ``overpass`` in m/s) and, via :func:`shields_point`, Re* and tau*.
+    """
+    a = check_positive("a", a, "m")
+    check_choice("regime", regime, ("laminar", "turbulent"))
+    check_range("rtol", rtol, 1e-9, 0.5)
+    fluid = fluid_for(params, a, regime, nu, nodes)
+    scene = pocket_scene(params, a, effects=FLOW_EFFECTS, fluid=fluid, **scene_kw)
+    # a first bracket from the scale of u*: tau* ~ 0.05
+    d = float(equivalent_diameter(a, params.f))
+    hi0 = math.sqrt(0.05 * (params.rho_s - params.rho_f) * params.g * d / params.rho_f)
+    res = _search(params, a, "flow", scene, hi0, rtol, duration)
+    res.nu = fluid.nu
+    res.regime = regime
+    return res
+
+
+def shields_point(params: Parameters, a: float, u_star: float, nu: float):
+    """Re* and tau* of a friction velocity for the particle of size a (Section 2.1)."""
+    d = float(equivalent_diameter(a, params.f))
+    return u_star * d / nu, params.rho_f * u_star**2 / ((params.rho_s - params.rho_f) * params.g * d)
