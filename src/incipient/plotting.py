@@ -59,7 +59,8 @@ def draw_shields_panel(ax, pk, curves, band_curves=None, dem_points=None, title=
         y = [p["tau_star"] for p in dem_points]
         ax.plot(x, y, "ks", ms=5, mfc="white", label="DEM (overpass)", zorder=5)
         if all("tau_star_onset" in p for p in dem_points):
-            ax.plot(x, [p["tau_star_onset"] for p in dem_points], "k+", ms=6, label="DEM (onset)", zorder=5)
+            ax.plot([p["re_star_onset"] for p in dem_points], [p["tau_star_onset"] for p in dem_points], "k+",
+                    ms=7, label="DEM (onset)", zorder=5)
     ax.axvspan(4, 30, color="0.95", zorder=-1)
     ax.set_xscale("log")
     ax.set_yscale("log")

@@ -345,15 +345,18 @@ def _contact_forces(m, geo0, geo1, q0, q1, mass, inertia, didx, xi0, par, flags,
 
 
 @jit
-def _first_kink(m, geo0, geo1, q0, q1, delta, didx, xi0, par, flags, dt):
-    """Fraction in (0, 1] of the Newton step up to the first kink of the contact forces, linearized.
+def _first_kink(m, geo0, geo1, q0, q1, delta, didx, xi0, par, flags, dt, lam_body):
+    """Per body, the fraction in (0, 1] of its Newton step up to the first kink of its contact forces.
 
     The forces are smooth except where an end gap changes sign or a spring reaches its Coulomb cap.
-    A Newton step that would cross such a kink stops on it (the next step starts on the other side with
-    the right Jacobian): this removes the cycling of plain Newton on these piecewise-smooth equations.
+    A body's Newton step that would cross such a kink stops on it (the next step starts on the other
+    side with the right Jacobian): this removes the cycling of plain Newton on these piecewise-smooth
+    equations. Per body, so that the kinks of many independent contacts do not slow each other down.
+    Returns the smallest fraction.
     """
     kn, kt = par[P_KN], par[P_KT]
-    lam = 1.0
+    for i in range(lam_body.shape[0]):
+        lam_body[i] = 1.0
     for c in range(m):
         bi = int(geo1[c, 14])
         bj = int(geo1[c, 15])
@@ -367,6 +370,7 @@ def _first_kink(m, geo0, geo1, q0, q1, delta, didx, xi0, par, flags, dt):
                 dg += geo1[c, 4 + k] * dt * delta[3 * didx[bj] + k]
                 dsd += 0.5 * (geo0[c, 10 + k] + geo1[c, 10 + k]) * dt * delta[3 * didx[bj] + k]
         g1 = geo1[c, 0]
+        lam = 1.0
         if dg != 0.0 and (g1 < 0.0) != (g1 + dg < 0.0):
             lc = -g1 / dg
             if 1e-6 < lc < lam:
@@ -389,7 +393,13 @@ def _first_kink(m, geo0, geo1, q0, q1, delta, didx, xi0, par, flags, dt):
                     lc = -before / den
                     if 1e-6 < lc < lam:
                         lam = lc
-    return lam
+        if bi >= 0:
+            lam_body[bi] = min(lam_body[bi], lam)
+        lam_body[bj] = min(lam_body[bj], lam)
+    lmin = 1.0
+    for i in range(lam_body.shape[0]):
+        lmin = min(lmin, lam_body[i])
+    return lmin
 
 
 @jit
@@ -433,21 +443,31 @@ def _solve_newton(terms, nt, didx, mdiag, rhs):
                 jac[k, d] += col[k]
             e[d] = 0.0
         return _solve_dense(jac, rhs)
-    # BiCGSTAB with a diagonal preconditioner (the diagonal of M + terms)
-    diag = mdiag.copy()
-    n = didx.shape[0]
+    # BiCGSTAB, preconditioned by the inverse 3x3 diagonal blocks (one per body) of M + terms
+    nb = ndof // 3
+    blocks = np.zeros((nb, 3, 3))
+    for d in range(nb):
+        for k in range(3):
+            blocks[d, k, k] = mdiag[3 * d + k]
     for t in range(nt):
         for side in range(2):
             b = int(terms[t, 1 + side])
             if b >= 0 and didx[b] >= 0:
-                for k in range(3):
-                    diag[3 * didx[b] + k] += terms[t, 0] * terms[t, 3 + 3 * side + k] * terms[t, 9 + 3 * side + k]
+                d = didx[b]
+                for r in range(3):
+                    for k in range(3):
+                        blocks[d, r, k] += terms[t, 0] * terms[t, 3 + 3 * side + r] * terms[t, 9 + 3 * side + k]
+    for d in range(nb):
+        blocks[d] = np.linalg.inv(blocks[d])
+
     x = np.zeros(ndof)
     r = rhs.copy()
     rhat = r.copy()
     rho = alpha = omega = 1.0
     vv = np.zeros(ndof)
     p = np.zeros(ndof)
+    ph = np.zeros(ndof)
+    sh = np.zeros(ndof)
     bnorm = math.sqrt(np.sum(rhs * rhs))
     if bnorm == 0.0:
         rhs[:] = 0.0
@@ -459,12 +479,14 @@ def _solve_newton(terms, nt, didx, mdiag, rhs):
         beta = (rho_new / rho) * (alpha / omega)
         rho = rho_new
         p = r + beta * (p - omega * vv)
-        ph = p / diag
+        for d in range(nb):
+            ph[3 * d:3 * d + 3] = blocks[d] @ p[3 * d:3 * d + 3]
         vv = mdiag * ph
         _apply_terms(terms, nt, didx, ph, vv)
         alpha = rho / np.sum(rhat * vv)
         s = r - alpha * vv
-        sh = s / diag
+        for d in range(nb):
+            sh[3 * d:3 * d + 3] = blocks[d] @ s[3 * d:3 * d + 3]
         tt = mdiag * sh
         _apply_terms(terms, nt, didx, sh, tt)
         tts = np.sum(tt * tt)
@@ -546,6 +568,7 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
     vscale = par[P_G] * dt
     converged = False
     kinks = 0
+    lam_body = np.ones(n)
     for it in range(int(par[P_MAXIT])):
         counters[C_NEWTON] += 1
         for i in range(n):
@@ -569,27 +592,37 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
         if not _solve_newton(terms, nterm[0], didx, mdiag, rhs):
             break
         lam = 1.0
-        if contacts_on and kinks < 12:
+        if contacts_on and kinks < 24:
             # stop just past the first kink, so that the next Jacobian is the one of the far side
-            lam = min(1.0, 1.05 * _first_kink(m, geo0, geo1, q, q1, rhs, didx, xi0, par, flags, dt))
+            lam = _first_kink(m, geo0, geo1, q, q1, rhs, didx, xi0, par, flags, dt, lam_body)
             if lam < 1.0:
                 kinks += 1
+        else:
+            for i in range(n):
+                lam_body[i] = 1.0
         dmax = 0.0
         for i in range(n):
             if didx[i] >= 0:
                 d = 3 * didx[i]
+                li = min(1.0, 1.05 * lam_body[i])
                 for k in range(3):
-                    w[i, k] += lam * rhs[d + k]
+                    w[i, k] += li * rhs[d + k]
                 dmax = max(dmax, abs(rhs[d]) + abs(rhs[d + 1]) + abs(rhs[d + 2]) * a[i])
         if not math.isfinite(dmax):
             break
         if lam == 1.0 and dmax <= tol * max(wmax, vscale):
             converged = True
             break
-    if converged:
-        # a step may not carry a body through another: larger moves are retried as sub-steps
+    if converged and m > 0:
+        # a step may not carry a body through another: a body near others that moves more than a
+        # quarter of its minor semi-axis in one step is retried with sub-steps
+        near = np.zeros(n, dtype=np.bool_)
+        for c in range(m):
+            if geo0[c, 14] >= 0:
+                near[int(geo0[c, 14])] = True
+            near[int(geo0[c, 15])] = True
         for i in range(n):
-            if dyn[i] and (dt * math.hypot(w[i, 0], w[i, 1]) > 0.25 * b[i] or dt * abs(w[i, 2]) > 0.25):
+            if dyn[i] and near[i] and (dt * math.hypot(w[i, 0], w[i, 1]) > 0.25 * b[i] or dt * abs(w[i, 2]) > 0.25):
                 converged = False
     if not converged:
         counters[C_FAIL] += 1

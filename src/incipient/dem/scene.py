@@ -145,7 +145,7 @@ class Scene:
     phi_wall_deg: float = 40.0
     g: float = 9.81
     newton_tol: float = 1e-10
-    max_iter: int = 30
+    max_iter: int = 60
     max_depth: int = 8
     counters: np.ndarray = field(default_factory=lambda: np.zeros(6, dtype=np.int64))
 

@@ -48,21 +48,22 @@ def pocket_scene(params: Parameters, a: float, effects=STATIC_LOAD_EFFECTS, flui
     return Scene(bodies, effects, fluid=fluid, **scene_kw)
 
 
-def bed_scene(n_particles: int, a: float = 1e-3, f: float = 0.6, seed: int = 0, n_cylinders: int | None = None,
+def bed_scene(n_particles: int, a: float = 1e-3, f: float = 0.6, seed: int = 0, alpha_max_deg: float = 30.0,
               effects=("gravity", "normal_contact", "friction", "walls"), **scene_kw):
-    """A row of fixed cylinders (radius a) between two walls with ``n_particles`` randomly oriented
-    ellipses just above it (Fig. 1 left), placed without overlap; ``seed`` fixes the orientations."""
+    """A row of ``2 n + 1`` fixed cylinders (radius a) between two walls, with ``n_particles`` randomly
+    inclined ellipses placed at the rest pose of every other pocket (Fig. 1 left); ``seed`` fixes the
+    inclinations (uniform in +-alpha_max_deg). Poses that are not at rest move and meet their neighbours."""
     n_particles = check_int("n_particles", n_particles, 1)
     a = check_positive("a", a, "m")
     rng = np.random.default_rng(seed)
-    n_cyl = n_cylinders or n_particles + 1
+    n_cyl = 2 * n_particles + 1
     bodies = [Body(a, a, (2 * k + 1) * a, 0.0, static=True, loaded=False) for k in range(n_cyl)]
-    width = 2 * a * n_cyl
-    spacing = width / n_particles
     for k in range(n_particles):
-        theta = float(rng.uniform(-math.pi / 2, math.pi / 2))
-        bodies.append(Body(a, f * a, (k + 0.5) * spacing, 2.05 * a + a, theta, loaded=False))
-    walls = ((0.0, 1.0), (width, -1.0))
+        alpha = float(rng.uniform(-alpha_max_deg, alpha_max_deg))
+        pose = rest_pose(f, alpha, 1.0)
+        x = (4 * k + 2) * a + float(pose.centroid[0]) * a
+        bodies.append(Body(a, f * a, x, float(pose.centroid[1]) * a, math.radians(alpha), loaded=False))
+    walls = ((0.0, 1.0), (2.0 * a * n_cyl, -1.0))
     return Scene(bodies, effects, walls=walls, **scene_kw)
 
 

@@ -1,0 +1,81 @@
+"""DEM threshold points on a Shields-diagram panel, cached on disk and computed with progress.
+
+Each point is one :func:`incipient.dem.threshold.flow_threshold` at one size: a few sizes in the laminar
+branch (viscosity ``nu_low_re``) and a few in the turbulent one (``nu``), as the analytic curves. A
+point is written to the cache as soon as it is computed (atomically), keyed by the parameters, the
+size, the DEM settings and the library's source hash, so that an interrupted run keeps the points it
+has, and a rerun with nothing changed computes nothing.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from ..parameters import Parameters
+from ..provenance import atomic_write, source_digest
+from ..threshold import panel_curves
+from .threshold import flow_threshold, shields_point
+
+__all__ = ["dem_sizes", "panel_dem_points"]
+
+
+def dem_sizes(params: Parameters, sizes: int):
+    """Sizes for the DEM points: spread over the sizes where each analytic branch is kept."""
+    pk, curves = panel_curves(params)
+    out = []
+    n_lam = max(1, sizes // 2)
+    n_tur = max(1, sizes - n_lam)
+    for regime, n in (("laminar", n_lam), ("turbulent", n_tur)):
+        c = [c for c in curves if c.regime == regime and len(c.a)]
+        if not c:
+            continue
+        a = c[0].a
+        idx = np.unique(np.linspace(0, len(a) - 1, n + 2)[1:-1].round().astype(int))
+        out += [(regime, float(a[i])) for i in idx]
+    return out
+
+
+def _key(params: Parameters, regime: str, a: float, settings: dict) -> str:
+    text = json.dumps({"p": params.as_dict(), "regime": regime, "a": a, "dem": settings, "src": source_digest()},
+                      sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def panel_dem_points(params: Parameters, sizes: int = 4, cache_dir=None, progress=True, **settings):
+    """DEM threshold points (overpass and onset) of one panel, as a list of dicts.
+
+    Each dict has ``regime``, ``a_m``, ``u_star_m_s``, ``re_star``, ``tau_star`` (overpass),
+    ``tau_star_onset``, ``mechanism``, ``seconds``. A pose not at rest gives no points.
+    """
+    from ..pocket import pocket
+
+    pk = pocket(params.f, params.alpha_deg, params.phi_deg, params.r_over_a)
+    if not pk.at_rest:
+        return []
+    cache = Path(cache_dir) if cache_dir is not None else None
+    points = []
+    todo = dem_sizes(params, sizes)
+    for k, (regime, a) in enumerate(todo):
+        path = cache / f"{_key(params, regime, a, settings)}.json" if cache is not None else None
+        if path is not None and path.exists():
+            points.append(json.loads(path.read_text()))
+            continue
+        if progress:
+            print(f"DEM point {k + 1}/{len(todo)}: {regime}, a = {a:.3g} m ...", file=sys.stderr, flush=True)
+        res = flow_threshold(params, a, regime, **settings)
+        point = {"regime": regime, "a_m": a, "nu_m2_s": res.nu, "mechanism": res.mechanism,
+                 "seconds": res.seconds, "steps": res.steps, "u_star_m_s": res.overpass,
+                 "u_star_onset_m_s": res.onset}
+        if res.overpass is not None:
+            point["re_star"], point["tau_star"] = shields_point(params, a, res.overpass, res.nu)
+        if res.onset is not None:
+            point["re_star_onset"], point["tau_star_onset"] = shields_point(params, a, res.onset, res.nu)
+        if path is not None:
+            atomic_write(path, json.dumps(point, indent=2, sort_keys=True) + "\n")
+        points.append(point)
+    return [p for p in points if "tau_star" in p and "tau_star_onset" in p]

@@ -1,0 +1,232 @@
+import math
+
+import numpy as np
+import pytest
+
+from incipient import Parameters, pocket
+from incipient.dem import Body, Fluid, Scene
+from incipient.dem.contact import pair_geometry
+from incipient.dem.kernels import C_DRAG, C_LIFT
+from incipient.dem.scenes import (FLOW_EFFECTS, bed_scene, bounce_scene, fluid_for, free_fall_scene, pocket_scene,
+                                  resting_scene)
+from incipient.dem.threshold import flow_threshold, static_threshold
+from naive import brute_force_gap, explicit_free_fall
+
+
+def test_free_fall_matches_exact_solution():
+    sc = free_fall_scene()
+    st = sc.state()
+    y0 = st.q[0, 1]
+    sc.run(st, 1000)
+    y, v = explicit_free_fall(y0, sc.g, sc.dt, 1000)
+    assert st.q[0, 1] == pytest.approx(y, rel=1e-13)
+    assert st.v[0, 1] == pytest.approx(v, rel=1e-13)
+    assert st.q[0, 0] == 0.0 and st.q[0, 2] == 0.3
+
+
+@pytest.mark.parametrize("e1,e2", [
+    ((0.0, 0.0, 0.3, 1.0, 0.5), (2.2, 0.4, -0.7, 0.8, 0.3)),          # generic
+    ((0.0, 0.0, 0.0, 1.0, 0.2), (0.0, 0.45, 1e-6, 1.0, 0.2)),         # nearly parallel, flat
+    ((0.0, 0.0, 0.2, 1.0, 1.0 - 1e-9), (1.5, 1.4, 1.0, 0.7, 0.7)),    # nearly circular and a circle
+    ((0.0, 0.0, 1.2, 1.0, 0.1), (0.3, 1.9, 0.1, 1.0, 0.6)),           # needle
+])
+def test_contact_gap_and_points_match_brute_force(e1, e2):
+    g, nx, ny, xx, xy, yx, yy, psi, ok = pair_geometry(*e1, *e2, np.nan)
+    ref, p, q = brute_force_gap(e1, e2)
+    assert ok
+    assert g == pytest.approx(ref, rel=1e-9)
+    assert math.hypot(xx - p[0], xy - p[1]) < 1e-6 and math.hypot(yx - q[0], yy - q[1]) < 1e-6
+    # the normal joins the two points
+    assert abs((yx - xx) * ny - (yy - xy) * nx) < 1e-12 * max(1.0, abs(g))
+
+
+def test_contact_overlap_is_negative_and_symmetric():
+    e1 = (0.0, 0.0, 0.4, 1.0, 0.5)
+    e2 = (1.3, 0.2, -0.3, 0.9, 0.4)
+    g12 = pair_geometry(*e1, *e2, np.nan)[0]
+    g21 = pair_geometry(*e2, *e1, np.nan)[0]
+    assert g12 < 0 and g12 == pytest.approx(g21, rel=1e-12)
+
+
+def test_frictionless_energy_is_conserved_over_1e5_steps():
+    # bound: |E - E0| / E0 < 1e-6 over 1e5 steps of 2.5 ms (250 s of bouncing in the pocket)
+    sc = bounce_scene()
+    st = sc.state()
+    e0 = sc.energy(st)
+    worst = 0.0
+    for _ in range(10):
+        out = sc.run(st, 10000)
+        assert out["status"] == "steps"
+        worst = max(worst, abs(sc.energy(st) / e0 - 1.0))
+    assert worst < 1e-6
+    assert sc.counters[5] >= 0 and np.all(np.isfinite(st.q))
+
+
+def test_friction_only_dissipates():
+    sc = bounce_scene(effects=None) if False else Scene(bounce_scene().bodies, ("gravity", "normal_contact", "friction",
+                                                                               "walls"), walls=bounce_scene().walls)
+    st = sc.state()
+    e = [sc.energy(st)]
+    for _ in range(20):
+        sc.run(st, 250)
+        e.append(sc.energy(st))
+    assert all(b <= a * (1 + 1e-9) + 1e-18 for a, b in zip(e, e[1:]))
+    assert e[-1] < e[0]
+
+
+@pytest.mark.parametrize("f,alpha", [(1.0, 0.0), (0.75, 15.0), (0.5, 0.0)])
+def test_particle_at_rest_stays_for_1e5_steps(f, alpha):
+    params = Parameters(f=f, alpha_deg=alpha)
+    a = 1e-3
+    sc = resting_scene(params, a)
+    st = sc.state()
+    q0 = st.q[0].copy()
+    out = sc.run(st, 100000)
+    assert out["status"] == "steps"
+    assert math.hypot(*(st.q[0, :2] - q0[:2])) < 1e-6 * a
+    assert abs(st.q[0, 2] - q0[2]) < 1e-5
+
+
+def test_small_particle_paper_step_implicit_bounded_explicit_diverges():
+    params = Parameters(f=0.75, alpha_deg=15.0)
+    a = 5e-5
+    imp = resting_scene(params, a, dt=0.0025)
+    exp = resting_scene(params, a, dt=0.0025, integrator="explicit")
+    assert imp.dt > 2.0 * imp.natural_period  # far beyond the explicit stability limit
+    si, se = imp.state(), exp.state()
+    out_i = imp.run(si, 2000)
+    out_e = exp.run(se, 2000)
+    assert out_i["status"] == "steps" and math.hypot(*(si.q[0, :2] - imp.state().q[0, :2])) < 1e-3 * a
+    e0 = exp.energy(exp.state())
+    diverged = out_e["status"] != "steps" or not np.all(np.isfinite(se.q)) or abs(exp.energy(se)) > 1e6 * abs(e0)
+    assert diverged
+
+
+def test_scene_without_drag_never_calls_drag():
+    params = Parameters(f=0.75, alpha_deg=15.0)
+    a = 1e-3
+    fluid = fluid_for(params, a, "turbulent")
+    quiet = pocket_scene(params, a, effects=("gravity", "buoyancy", "normal_contact", "friction"), fluid=fluid)
+    st = quiet.state()
+    quiet.run(st, 200, u_star=1.0)
+    assert quiet.counters[C_DRAG] == 0 and quiet.counters[C_LIFT] == 0
+    windy = pocket_scene(params, a, effects=FLOW_EFFECTS, fluid=fluid)
+    st = windy.state()
+    windy.run(st, 200, u_star=0.1)
+    assert windy.counters[C_DRAG] > 0
+
+
+@pytest.mark.parametrize("effects,kw,match", [
+    (("gravity", "wind"), {}, "unknown effect 'wind'"),
+    (("gravity", "drag"), {}, "effect 'drag' needs a fluid"),
+    (("gravity", "friction"), {}, "effect 'friction' needs the effect 'normal_contact'"),
+    (("gravity", "normal_contact", "walls"), {}, "effect 'walls' needs wall positions"),
+])
+def test_bad_effects_are_explained(effects, kw, match):
+    with pytest.raises(ValueError, match=match):
+        Scene([Body(1e-3, 5e-4)], effects, **kw)
+
+
+def test_contact_history_resets_when_contact_opens():
+    sc = Scene(bounce_scene().bodies, ("gravity", "normal_contact", "friction", "walls"), walls=bounce_scene().walls)
+    st = sc.state()
+    seen_open = False
+    for _ in range(400):
+        sc.step(st)
+        for k in range(st.n_contacts[0]):
+            g = None
+        # a candidate that is not touching carries no spring
+        from incipient.dem.kernels import _geometry
+        geo = np.empty(16)
+        for k in range(st.n_contacts[0]):
+            _geometry(st.keys[k], st.q, sc.a, sc.b, sc.walls_x, sc.walls_nx, st.psi[k], geo)
+            if geo[0] >= 0:
+                seen_open = True
+                assert st.xi[k] == 0.0
+    assert seen_open
+
+
+def test_evaluate_forces_balance_at_rest():
+    params = Parameters(f=0.75, alpha_deg=15.0)
+    sc = resting_scene(params, 1e-3)
+    st = sc.state()
+    sc.run(st, 2000)
+    # the undamped stiff contacts ring at the step's Nyquist frequency (energy-conserving scheme):
+    # the forces at one end of a step do not balance, their mean over steps does
+    total = np.zeros(3)
+    for _ in range(400):
+        sc.step(st)
+        total += sc.evaluate(st)[0]
+    w = sc.mass[0] * sc.g
+    assert abs(total[0] / 400) < 1e-2 * w and abs(total[1] / 400) < 1e-2 * w
+
+
+def test_bed_with_many_contacts_stays_finite():
+    sc = bed_scene(30, seed=3)
+    st = sc.state()
+    out = sc.run(st, 200)
+    assert out["status"] == "steps" and np.all(np.isfinite(st.q))
+    assert sc.counters[5] >= 30  # most particles touch two cylinders
+
+
+# -- the DEM threshold against the analytic statics ---------------------------------------------
+
+AGREE = [(1.0, 0.0), (1.0, 15.0), (1.0, 35.0), (0.75, 0.0), (0.75, 15.0), (0.75, 35.0), (0.5, 0.0)]
+
+
+@pytest.mark.parametrize("f,alpha", AGREE)
+def test_static_onset_matches_analytic_within_2_percent(f, alpha):
+    params = Parameters(f=f, alpha_deg=alpha)
+    pk = pocket(f, alpha)
+    res = static_threshold(params, 1e-3)
+    assert res.at_rest and pk.at_rest
+    assert res.onset == pytest.approx(pk.K_sound, rel=0.02)
+    assert res.overpass >= res.onset
+
+
+def test_static_onset_creeps_below_analytic_for_f05_alpha15():
+    # the case the book explains: both contacts near their friction limit; under a held load the
+    # undamped contact springs ratchet, so the longer the hold the lower the onset
+    params = Parameters(f=0.5, alpha_deg=15.0)
+    pk = pocket(0.5, 15.0)
+    short = static_threshold(params, 1e-3, duration=200.0)
+    long = static_threshold(params, 1e-3, duration=800.0)
+    assert long.onset < short.onset < pk.K_sound
+
+
+def test_pose_not_at_rest_is_reported():
+    res = static_threshold(Parameters(f=0.5, alpha_deg=35.0), 1e-3)
+    assert not res.at_rest and res.onset is None and "not at rest" in res.mechanism
+
+
+def test_flow_threshold_of_sphere_matches_analytic():
+    from incipient import threshold
+
+    params = Parameters(f=1.0, alpha_deg=0.0)
+    a = 2e-3
+    res = flow_threshold(params, a, "turbulent")
+    pk = pocket(1.0, 0.0)
+    u = threshold(pk.K_sound, np.array([a]), params, "turbulent")[0][0]
+    assert res.onset == pytest.approx(u, rel=0.005) and res.overpass == pytest.approx(u, rel=0.005)
+
+
+def test_dem_cli_static_sphere(capsys):
+    import json
+
+    from incipient.cli import main
+
+    assert main(["dem", "threshold", "--f", "1", "--alpha", "0", "--a", "0.001", "--load", "static", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["K_onset"] == pytest.approx(math.tan(math.radians(30)), rel=0.02)
+    for key in ("K_overpass", "at_rest", "mechanism", "steps", "seconds"):
+        assert key in d
+
+
+def test_dem_cli_bench(capsys):
+    import json
+
+    from incipient.cli import main
+
+    assert main(["dem", "bench", "--steps", "200", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert set(d) >= {"scene", "bodies", "steps", "us_per_step"}
