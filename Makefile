@@ -18,7 +18,7 @@ EXTRA_PANELS ?=
 PANEL_NAMES := $(foreach f,$(FS),$(foreach a,$(ALPHAS),f$(f)_a$(a))) $(EXTRA_PANELS)
 PANELS := $(foreach p,$(PANEL_NAMES),$(GEN)/panels/$(p)/panel.ipynb)
 # DEM points on the panels (True/False); JOBS: parallel panel runs under `make book`.
-DEM ?= False
+DEM ?= True
 JOBS ?= 2
 
 .PHONY: all setup test check book figures bench clean distclean

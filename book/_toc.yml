@@ -10,6 +10,10 @@ parts:
       - file: flow
       - file: pocket
       - file: threshold
+  - caption: The discrete element method
+    numbered: true
+    chapters:
+      - file: dem
   - caption: The paper's figures
     numbered: true
     chapters:
