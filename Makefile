@@ -57,7 +57,7 @@ $(GEN)/.src-stamp: $(SRC)
 	touch $@
 
 book: $(STAMP)
-	$(MAKE) -j$(JOBS) figures
+	$(MAKE) -j$(JOBS) figures $(GEN)/bench/workprecision.json
 	$(MAKE) $(GEN)/.src-stamp
 	$(BIN)/jupyter-book build book -W -n --keep-going
 	@echo "book: book/_build/html/index.html"
@@ -74,5 +74,11 @@ clean:
 distclean: clean
 	rm -rf $(VENV)
 
+# Speed and work-precision measurements (full level, a few minutes); the book's accuracy chapter
+# reads them. `make book` makes a quick work-precision run only when none is there.
 bench: $(STAMP)
 	$(PY) -m incipient.benchmarks --out $(GEN)/bench/benchmarks.json
+	$(PY) -m incipient.workprecision --level full --out $(GEN)/bench/workprecision.json
+
+$(GEN)/bench/workprecision.json: | $(STAMP)
+	$(PY) -m incipient.workprecision --level quick --out $@

@@ -52,14 +52,50 @@ def bench_analytic_panel() -> dict:
             "target_s": 0.2}
 
 
+def bench_dem() -> list:
+    """The DEM: pocket step, one threshold, and the bed scene's time per step against its size."""
+    import math
+
+    from .dem.bench import bench_scene
+    from .dem.threshold import static_threshold
+
+    out = []
+    b = bench_scene("pocket", steps=40000)
+    out.append({"name": "DEM pocket scene, implicit step", "median_s": b["us_per_step"] * 1e-6,
+                "min_s": b["us_per_step"] * 1e-6, "target_s": 5e-6, "detail": b})
+    static_threshold(Parameters(f=0.75, alpha_deg=15.0), 1e-3)  # warm-up
+    med, best = timeit(lambda: static_threshold(Parameters(f=0.75, alpha_deg=15.0), 1e-3), repeat=3, warmup=0)
+    out.append({"name": "DEM threshold (static load, f = 0.75, alpha = 15, a = 1 mm)", "median_s": med,
+                "min_s": best, "target_s": 2.0})
+    sizes = (100, 1000, 10000)
+    per = []
+    for n in sizes:
+        r = bench_scene("bed", bodies=n, steps=max(3, 20000 // n))
+        per.append(r["us_per_step"])
+        out.append({"name": f"DEM bed scene, {n} bodies, per step", "median_s": r["us_per_step"] * 1e-6,
+                    "min_s": r["us_per_step"] * 1e-6, "target_s": None, "detail": r})
+    exponent = math.log(per[-1] / per[0]) / math.log(sizes[-1] / sizes[0])
+    out.append({"name": "DEM bed scene: exponent of time per step in bodies (100 to 10000)", "value": exponent,
+                "target": 1.1})
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--out", default=None, help="JSON file for the measurements")
+    ap.add_argument("--no-dem", action="store_true", help="analytic benchmarks only")
     args = ap.parse_args(argv)
     results = {"machine": machine(), "benchmarks": [bench_analytic_panel()]}
+    if not args.no_dem:
+        results["benchmarks"] += bench_dem()
     for b in results["benchmarks"]:
-        print(f"{b['name']}: median {b['median_s'] * 1e3:.2f} ms, min {b['min_s'] * 1e3:.2f} ms "
-              f"(target {b['target_s'] * 1e3:.0f} ms) on {results['machine']['cpu']}")
+        if "value" in b:
+            print(f"{b['name']}: {b['value']:.3f} (target <= {b['target']})")
+            continue
+        target = "" if b["target_s"] is None else f" (target {b['target_s'] * 1e3:g} ms)"
+        print(f"{b['name']}: median {b['median_s'] * 1e3:.4g} ms, min {b['min_s'] * 1e3:.4g} ms{target}")
+    print(f"measured on {results['machine']['cpu']}, {results['machine']['cores']} cores, "
+          f"Python {results['machine']['python']}")
     if args.out:
         os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
         tmp = args.out + ".tmp"

@@ -85,8 +85,12 @@ def solve_mean_velocity(k, a, params: Parameters, nu):
         p = ((c4 * w + c3) * w + c2) * w * w - rhs
         dp = ((4.0 * c4 * w + 3.0 * c3) * w + 2.0 * c2) * w
         step = p / dp
-        w = w - step
-        if np.all(np.abs(step) <= params.rtol * w):
+        # Newton from above descends monotonically; a step that no longer descends is rounding:
+        # the root is then resolved to machine precision whatever rtol asks
+        w_new = np.where(step > 0.0, w - step, w)
+        done = (np.abs(step) <= params.rtol * w) | (w_new >= w)
+        w = w_new
+        if np.all(done):
             break
     else:  # pragma: no cover - Newton from above on a convex polynomial always converges
         raise RuntimeError("Eq. 9 did not converge")

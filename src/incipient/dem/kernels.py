@@ -567,7 +567,7 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
     tol = par[P_NEWTON_TOL]
     vscale = par[P_G] * dt
     converged = False
-    kinks = 0
+    kinks_body = np.zeros(n, dtype=np.int64)
     lam_body = np.ones(n)
     for it in range(int(par[P_MAXIT])):
         counters[C_NEWTON] += 1
@@ -592,14 +592,17 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
         if not _solve_newton(terms, nterm[0], didx, mdiag, rhs):
             break
         lam = 1.0
-        if contacts_on and kinks < 24:
-            # stop just past the first kink, so that the next Jacobian is the one of the far side
-            lam = _first_kink(m, geo0, geo1, q, q1, rhs, didx, xi0, par, flags, dt, lam_body)
-            if lam < 1.0:
-                kinks += 1
-        else:
+        if contacts_on:
+            # stop just past the first kink, so that the next Jacobian is the one of the far side;
+            # each body has a budget of such stops, after which it takes full Newton steps
+            _first_kink(m, geo0, geo1, q, q1, rhs, didx, xi0, par, flags, dt, lam_body)
             for i in range(n):
-                lam_body[i] = 1.0
+                if lam_body[i] < 1.0:
+                    if kinks_body[i] < 24:
+                        kinks_body[i] += 1
+                        lam = min(lam, lam_body[i])
+                    else:
+                        lam_body[i] = 1.0
         dmax = 0.0
         for i in range(n):
             if didx[i] >= 0:
