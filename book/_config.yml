@@ -34,6 +34,7 @@ sphinx:
     - sphinx_proof
   config:
     nb_execution_raise_on_error: true
+    nb_render_markdown_format: myst   # tables in the Markdown that pages compute
     nb_execution_show_tb: true
     html_show_sourcelink: false
     numfig: true

@@ -14,6 +14,7 @@ parts:
     numbered: true
     chapters:
       - file: dem
+      - file: accuracy
   - caption: The paper's figures
     numbered: true
     chapters:

@@ -11,12 +11,17 @@ from ..parameters import Parameters
 def _threshold(args) -> int:
     from .threshold import flow_threshold, shields_point, static_threshold
 
+    from .threshold import DEM_PRESETS
+
     params = Parameters(f=args.f, alpha_deg=args.alpha, phi_deg=args.phi, r_over_a=args.r_over_a)
+    kw = dict(DEM_PRESETS[args.preset])
+    if args.rtol is not None:
+        kw["rtol"] = args.rtol
     if args.load == "static":
-        r = static_threshold(params, args.a, rtol=args.rtol)
+        r = static_threshold(params, args.a, **kw)
         out = {"K_onset": r.onset, "K_overpass": r.overpass}
     else:
-        r = flow_threshold(params, args.a, args.regime, rtol=args.rtol)
+        r = flow_threshold(params, args.a, args.regime, **kw)
         out = {"u_star_m_s": r.overpass, "u_star_onset_m_s": r.onset, "re_star": None, "tau_star": None,
                "tau_star_onset": None, "regime": args.regime, "nu_m2_s": r.nu}
         if r.overpass is not None:
@@ -58,7 +63,9 @@ def add_dem_parser(sub) -> None:
     q.add_argument("--regime", choices=("laminar", "turbulent"), default="turbulent")
     q.add_argument("--phi", type=float, default=15.0, help="friction angle, degrees")
     q.add_argument("--r-over-a", type=float, default=1.0, help="bed cylinder radius / a")
-    q.add_argument("--rtol", type=float, default=1e-3, help="relative tolerance of the bisection")
+    q.add_argument("--preset", choices=("fast", "default", "reference"), default="default",
+                   help="accuracy preset (bisection tolerance and hold duration)")
+    q.add_argument("--rtol", type=float, default=None, help="relative tolerance of the bisection (overrides the preset)")
     q.add_argument("--json", action="store_true")
     q.set_defaults(func=_threshold)
     q = dsub.add_parser("bench", help="time per step of a scene")

@@ -24,7 +24,14 @@ from ..pocket import pocket
 from ..validation import check_choice, check_positive, check_range
 from .scenes import FLOW_EFFECTS, STATIC_LOAD_EFFECTS, fluid_for, pocket_scene
 
-__all__ = ["DemThreshold", "static_threshold", "flow_threshold", "run_once"]
+__all__ = ["DemThreshold", "static_threshold", "flow_threshold", "run_once", "DEM_PRESETS"]
+
+#: DEM accuracy presets (the accuracy chapter of the book measures what each costs and gives).
+DEM_PRESETS = {
+    "fast": {"rtol": 1e-2, "duration": 100.0},
+    "default": {"rtol": 1e-3, "duration": 200.0},
+    "reference": {"rtol": 1e-4, "duration": 400.0},
+}
 
 
 @dataclass
