@@ -116,6 +116,32 @@ class Pose:
         return float(self.centroid[1] - 0.5 * self.p_y)
 
 
+def _pose_newton(f, al, r, psi, tol, max_iter):
+    # Newton on h(psi2) - h(psi3) = (2R, 0) from psi; returns the solution or None
+    target = np.array([2.0 * r, 0.0])
+
+    def h(p):
+        pt, rho = ellipse_support(p, f, al)
+        n = np.array([math.cos(p), math.sin(p)])
+        return pt + r * n, (rho + r) * _perp(n)
+
+    psi = np.array(psi, dtype=float)
+    for _ in range(max_iter):
+        h2, d2 = h(psi[0])
+        h3, d3 = h(psi[1])
+        res = h2 - h3 - target
+        if np.max(np.abs(res)) < tol * max(1.0, r):
+            return psi
+        jac = np.column_stack([d2, -d3])
+        try:
+            step = np.linalg.solve(jac, -res)
+        except np.linalg.LinAlgError:
+            return None
+        step *= min(1.0, 0.3 / np.max(np.abs(step)))
+        psi = psi + step
+    return None
+
+
 def rest_pose(f, alpha_deg, r_over_a=1.0, *, tol=1e-14, max_iter=100) -> Pose:
     """Rest pose of the ellipse (f, alpha) on the two touching cylinders of radius ``r_over_a``.
 
@@ -124,34 +150,33 @@ def rest_pose(f, alpha_deg, r_over_a=1.0, *, tol=1e-14, max_iter=100) -> Pose:
     ``h(psi) = p(psi) + R n(psi)`` of the particle, so the two unknown normal angles solve
     ``h(psi2) - h(psi3) = C2 - C3 = (2R, 0)``, and ``G = C2 - h(psi2)``. Since
     ``dh/dpsi = (rho(psi) + R) t(psi)``, Newton's method has an exact Jacobian; it starts from the
-    sphere's angles (-60 and -120 deg) with the step limited, which lands on the upper of the two
-    solutions (the particle above the bed).
+    sphere's angles (-60 and -120 deg for R = a) with the step limited, which lands on the upper of
+    the two solutions (the particle above the bed). Where that start is too far (slender particles),
+    the solution is continued from the sphere, f = 1, to the particle's f in steps.
     """
     f = check_shape(f)
     alpha_deg = check_alpha(alpha_deg)
     r = check_range("r_over_a", r_over_a, 0.0, 100.0, lo_open=True)
     al = math.radians(alpha_deg)
-    psi = np.array([-math.pi / 3.0, -2.0 * math.pi / 3.0])
-    target = np.array([2.0 * r, 0.0])
-
-    def h(p):
-        pt, rho = ellipse_support(p, f, al)
-        n = np.array([math.cos(p), math.sin(p)])
-        return pt + r * n, (rho + r) * _perp(n)
-
-    for _ in range(max_iter):
-        h2, d2 = h(psi[0])
-        h3, d3 = h(psi[1])
-        res = h2 - h3 - target
-        if np.max(np.abs(res)) < tol * max(1.0, r):
-            break
-        jac = np.column_stack([d2, -d3])
-        step = np.linalg.solve(jac, -res)
-        step *= min(1.0, 0.3 / np.max(np.abs(step)))
-        psi = psi + step
-    else:  # pragma: no cover - guarded by the pose tests over the whole (f, alpha) range
+    beta = math.asin(r / (1.0 + r))  # the sphere's entrainment angle
+    start = np.array([-math.pi / 2 + beta, -math.pi / 2 - beta])
+    psi = _pose_newton(f, al, r, start, tol, max_iter)
+    n_steps = 8
+    while psi is None and n_steps <= 1024:
+        psi = start
+        for s in np.linspace(0.0, 1.0, n_steps + 1)[1:]:
+            psi = _pose_newton(1.0 + s * (f - 1.0), al, r, psi, tol, max_iter)
+            if psi is None:
+                break
+        n_steps *= 4
+    if psi is None:  # pragma: no cover - guarded by the property tests over the whole (f, alpha) range
         raise RuntimeError(f"rest pose did not converge for f={f}, alpha_deg={alpha_deg}")
-    g = np.array([r, 0.0]) - h(psi[0])[0]
+
+    def h0(p):
+        pt, _ = ellipse_support(p, f, al)
+        return pt + r * np.array([math.cos(p), math.sin(p)])
+
+    g = np.array([r, 0.0]) - h0(psi[0])
     p2 = g + ellipse_support(psi[0], f, al)[0]
     p3 = g + ellipse_support(psi[1], f, al)[0]
     m2 = -np.array([math.cos(psi[0]), math.sin(psi[0])])

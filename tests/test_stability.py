@@ -1,0 +1,164 @@
+"""Stability suite: hard cases give a finite, checked result or a clear error; never NaN or a hang.
+
+Properties over ranges use hypothesis with at least 200 examples each.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from incipient import Parameters, pocket, rest_pose, threshold
+from incipient.dem import Body, Scene
+from incipient.dem.contact import pair_geometry
+from incipient.dem.scenes import FLOW_EFFECTS, bed_scene, fluid_for, pocket_scene, resting_scene
+from incipient.dem.threshold import flow_threshold, run_once
+from incipient.flow import laminar_height, turbulent_factor
+from incipient.hydrodynamics import drag_coefficient
+from incipient.threshold import branch_factors, eq9_residual
+
+PROP = settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+shapes = st.one_of(st.just(1.0), st.just(1.0 - 1e-12), st.just(0.1), st.floats(0.1, 1.0))
+angles = st.one_of(st.sampled_from([0.0, 90.0, -90.0, 89.999999, -89.999999, 1e-9]), st.floats(-90.0, 90.0))
+
+
+@PROP
+@given(f=shapes, alpha=angles)
+def test_pocket_is_finite_tangent_and_consistent(f, alpha):
+    pk = pocket(f, alpha)
+    p = pk.pose
+    assert np.all(np.isfinite(p.centroid)) and p.centroid[1] > 0
+    for pt, c in ((p.contact_down, (1.0, 0.0)), (p.contact_up, (-1.0, 0.0))):
+        assert abs(math.hypot(pt[0] - c[0], pt[1] - c[1]) - 1.0) < 1e-12
+    for m in pk.mechanisms.values():
+        assert m.K is None or math.isfinite(m.K)
+    if pk.at_rest:
+        lo, hi = pk.hold_range
+        assert lo <= 1e-9 and hi >= -1e-9 and pk.K_sound == hi
+        if pk.governing is not None:
+            assert pk.K_governing > 0
+    else:
+        assert pk.governing is None and pk.K_sound is None
+
+
+@PROP
+@given(re=st.floats(1e-6, 1e7), f=shapes, alpha=angles)
+def test_drag_coefficient_is_finite_and_positive(re, f, alpha):
+    cd = drag_coefficient(re, f, alpha)
+    assert math.isfinite(cd) and cd > 0
+
+
+@PROP
+@given(delta=st.floats(-3.0, 3.0), p_y=st.floats(1e-3, 4.0), y0=st.floats(1e-4, 0.5))
+def test_mean_velocity_factors_finite_and_bounded(delta, p_y, y0):
+    lam = float(laminar_height(delta, p_y))
+    assert math.isfinite(lam) and 0.0 <= lam <= max(delta + p_y, 0.0) + 1e-12
+    big = turbulent_factor(delta, p_y, y0)
+    top = max(delta + p_y, y0)
+    assert math.isfinite(big) and 0.0 <= big <= math.log(top / y0) / 0.41 + 1e-9
+
+
+@PROP
+@given(log_a=st.floats(math.log10(5e-6), math.log10(0.2)), f=st.sampled_from([1.0, 1 - 1e-12, 0.75, 0.5, 0.3]),
+       alpha=st.sampled_from([0.0, 15.0, -15.0, 89.999]), regime=st.sampled_from(["laminar", "turbulent"]),
+       nu=st.sampled_from([1e-3, 1e-5, 1e-6]))
+def test_threshold_over_a_wide_re_star_range(log_a, f, alpha, regime, nu):
+    # Re* spans about 1e-3 to 1e5 over these sizes and viscosities
+    params = Parameters(f=f, alpha_deg=alpha)
+    pk = pocket(f, alpha)
+    if pk.K_governing is None:
+        return
+    a = np.array([10.0**log_a])
+    factors = branch_factors(pk, params)
+    u, re, tau, v = threshold(pk.K_governing, a, params, regime, nu, factors)
+    assert np.all(np.isfinite([u, re, tau, v])) and tau[0] > 0 and re[0] > 0
+    assert abs(eq9_residual(u, pk.K_governing, a, params, regime, nu, factors)[0]) < 1e-10
+
+
+@PROP
+@given(x=st.floats(-3, 3), y=st.floats(-3, 3), t1=st.floats(-4, 4), t2=st.floats(-4, 4),
+       f1=st.floats(0.05, 1.0), f2=st.floats(0.05, 1.0), a2=st.floats(0.2, 2.0))
+def test_contact_geometry_is_finite_and_symmetric(x, y, t1, t2, f1, f2, a2):
+    if math.hypot(x, y) < 1e-3:
+        return
+    e1 = (0.0, 0.0, t1, 1.0, f1)
+    e2 = (x, y, t2, a2, f2 * a2)
+    g, nx, ny, *_, ok = pair_geometry(*e1, *e2, np.nan)
+    assert math.isfinite(g) and abs(math.hypot(nx, ny) - 1.0) < 1e-12
+    if ok and g > -0.5 * min(f1, f2 * a2):  # outside deep overlap the gap is a symmetric distance
+        g2 = pair_geometry(*e2, *e1, np.nan)[0]
+        assert g2 == pytest.approx(g, rel=1e-9, abs=1e-12)
+
+
+def test_nearly_parallel_ellipses_touching_stay_finite():
+    # two flat ellipses, one resting on the other almost exactly parallel, on two cylinders
+    a, f = 1e-3, 0.2
+    bodies = [Body(a, a, -a, 0.0, static=True), Body(a, a, a, 0.0, static=True)]
+    pose = rest_pose(f, 0.0, 1.0)
+    y1 = float(pose.centroid[1]) * a
+    bodies.append(Body(a, f * a, 0.0, y1, 0.0))
+    bodies.append(Body(a, f * a, 0.0, y1 + 2 * f * a, 1e-9))
+    sc = Scene(bodies, ("gravity", "normal_contact", "friction"))
+    s = sc.state()
+    out = sc.run(s, 2000)
+    assert out["status"] == "steps" and np.all(np.isfinite(s.q))
+    assert abs(s.q[3, 1] - s.q[2, 1] - 2 * f * a) < 1e-3 * a  # still stacked
+
+
+def test_deep_initial_penetration_is_finite_and_conserves_energy():
+    a = 1e-3
+    bodies = [Body(a, a, -a, 0.0, static=True), Body(a, a, a, 0.0, static=True),
+              Body(a, 0.6 * a, 0.0, 1.2 * a, 0.0)]  # sunk deep into both cylinders
+    walls = ((-3 * a, 1.0), (3 * a, -1.0))
+    sc = Scene(bodies, ("gravity", "normal_contact", "walls"), walls=walls)
+    s = sc.state()
+    e0 = sc.energy(s)
+    out = sc.run(s, 400)
+    assert np.all(np.isfinite(s.q)) and np.all(np.isfinite(s.v))
+    if out["status"] == "steps":
+        assert abs(sc.energy(s) / e0 - 1) < 1e-6
+    else:
+        assert out["status"] == "failed"  # a step it could not solve is reported, never accepted
+
+
+def test_paper_settings_smallest_particle_stays_bounded():
+    params = Parameters(f=0.5, alpha_deg=0.0)
+    sc = resting_scene(params, 5e-5)
+    s = sc.state()
+    q0 = s.q[0].copy()
+    out = sc.run(s, 5000)
+    assert out["status"] == "steps" and math.hypot(*(s.q[0, :2] - q0[:2])) < 1e-6 * 5e-5
+
+
+def test_u_star_just_below_and_above_threshold():
+    params = Parameters(f=1.0, alpha_deg=0.0)
+    a = 2e-3
+    res = flow_threshold(params, a, "turbulent")
+    sc = pocket_scene(params, a, effects=FLOW_EFFECTS, fluid=fluid_for(params, a, "turbulent"))
+    below = run_once(sc, 0.99 * res.onset, "flow", a, a, 2000)
+    above = run_once(sc, 1.02 * res.overpass, "flow", a, a, 2000)
+    assert below["onset_step"] is None and below["status"] == "steps"
+    assert above["status"] == "overpass"
+    assert np.all(np.isfinite(below["state"].q)) and np.all(np.isfinite(above["state"].q))
+
+
+def test_bed_with_many_simultaneous_contacts():
+    sc = bed_scene(60, seed=1)
+    s = sc.state()
+    e0 = sc.energy(s)
+    out = sc.run(s, 100)
+    assert out["status"] == "steps" and np.all(np.isfinite(s.q))
+    assert sc.counters[5] >= 100
+    assert sc.energy(s) <= e0 + 1e-12  # friction only dissipates
+
+
+def test_orientation_not_at_rest_moves_and_is_reported():
+    params = Parameters(f=0.5, alpha_deg=35.0)
+    assert not pocket(0.5, 35.0).at_rest
+    sc = resting_scene(params, 1e-3)
+    s = sc.state()
+    out = sc.run(s, 2000, watch=0, onset_dist=1e-5, onset_rot=0.01)
+    assert out["onset_step"] is not None and np.all(np.isfinite(s.q))
