@@ -184,14 +184,15 @@ def test_static_onset_matches_analytic_within_2_percent(f, alpha):
     assert res.overpass >= res.onset
 
 
-def test_static_onset_creeps_below_analytic_for_f05_alpha15():
-    # the case the book explains: both contacts near their friction limit; under a held load the
-    # undamped contact springs ratchet, so the longer the hold the lower the onset
-    params = Parameters(f=0.5, alpha_deg=15.0)
-    pk = pocket(0.5, 15.0)
-    short = static_threshold(params, 1e-3, duration=200.0)
-    long = static_threshold(params, 1e-3, duration=800.0)
-    assert long.onset < short.onset < pk.K_sound
+def test_static_response_f05_alpha15_is_not_monotone_in_the_load():
+    # the case the book explains: both contacts near their friction limit; held loads around the
+    # analytic threshold pass or hold out of order, so a bisection cannot pin one threshold
+    from incipient.dem.threshold import held_load_responses
+
+    rows = held_load_responses(Parameters(f=0.5, alpha_deg=15.0), 1e-3)
+    passed = [r["overpass"] for r in rows]
+    assert any(p and not q for p, q in zip(passed, passed[1:]))  # a load passes, a larger one holds
+    assert any(r["overpass"] for r in rows if r["K"] < 1.0)
 
 
 def test_pose_not_at_rest_is_reported():

@@ -557,7 +557,7 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
             mdiag[3 * didx[i]] = mass[i]
             mdiag[3 * didx[i] + 1] = mass[i]
             mdiag[3 * didx[i] + 2] = inertia[i]
-    w = v.copy()
+    w = np.zeros_like(v)  # quasi-static start: resting contacts ring at the step rate, w stays small
     q1 = q.copy()
     xi1 = np.zeros(m)
     terms = np.zeros((3 * m + 1, 15))
@@ -583,12 +583,18 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
         if contacts_on:
             _contact_forces(m, geo0, geo1, q, q1, mass, inertia, didx, xi0, par, flags, f, xi1, terms, nterm, dt)
         wmax = 0.0
+        rmax = 0.0
         for i in range(n):
             if didx[i] >= 0:
                 d = 3 * didx[i]
                 for k in range(3):
                     rhs[d + k] = -(mdiag[d + k] * (w[i, k] - v[i, k]) - 0.5 * dt * f[i, k])
                 wmax = max(wmax, abs(w[i, 0]) + abs(w[i, 1]) + abs(w[i, 2]) * a[i])
+                # the residual as a velocity (the step equations scaled by the mass)
+                rmax = max(rmax, (abs(rhs[d]) + abs(rhs[d + 1])) / mdiag[d] + abs(rhs[d + 2]) / mdiag[d + 2] * a[i])
+        if it > 0 and rmax <= tol * max(wmax, vscale):
+            converged = True  # the last update already satisfies the step equations
+            break
         if not _solve_newton(terms, nterm[0], didx, mdiag, rhs):
             break
         lam = 1.0

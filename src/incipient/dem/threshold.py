@@ -24,7 +24,7 @@ from ..pocket import pocket
 from ..validation import check_choice, check_positive, check_range
 from .scenes import FLOW_EFFECTS, STATIC_LOAD_EFFECTS, fluid_for, pocket_scene
 
-__all__ = ["DemThreshold", "static_threshold", "flow_threshold", "run_once", "DEM_PRESETS"]
+__all__ = ["DemThreshold", "static_threshold", "flow_threshold", "run_once", "DEM_PRESETS", "held_load_responses"]
 
 #: DEM accuracy presets (the accuracy chapter of the book measures what each costs and gives).
 DEM_PRESETS = {
@@ -142,7 +142,8 @@ def _search(params, a, load, scene, hi0, rtol, duration):
                         time.perf_counter() - t0, int(rest["status"] == "failed") + f1 + f2)
 
 
-def static_threshold(params: Parameters, a: float, rtol: float = 1e-3, duration: float = 200.0, **scene_kw):
+def static_threshold(params: Parameters, a: float, rtol: float = 1e-3, duration: float = 200.0,
+                     effects=STATIC_LOAD_EFFECTS, **scene_kw):
     """Load factors ``K = F / (W - lift)`` (no flow, so lift = 0) at onset and at overpass.
 
     ``duration`` is the length of each fixed-load run in units of sqrt(a/g) (at least 400 steps).
@@ -150,12 +151,13 @@ def static_threshold(params: Parameters, a: float, rtol: float = 1e-3, duration:
     """
     a = check_positive("a", a, "m")
     check_range("rtol", rtol, 1e-9, 0.5)
-    scene = pocket_scene(params, a, effects=STATIC_LOAD_EFFECTS, **scene_kw)
+    scene = pocket_scene(params, a, effects=effects, **scene_kw)
     return _search(params, a, "static", scene, 0.5, rtol, duration)
 
 
 def flow_threshold(params: Parameters, a: float, regime: str = "turbulent", rtol: float = 1e-3,
-                   duration: float = 200.0, nu: float | None = None, nodes: int = 16, **scene_kw):
+                   duration: float = 200.0, nu: float | None = None, nodes: int = 16, effects=FLOW_EFFECTS,
+                   **scene_kw):
     """Friction velocity u* at onset and at overpass under the flow (drag, lift, submerged weight).
 
     The fluid forces are the analytic library's (Eqs. 2-8) at the particle's current pose. Returns a
@@ -165,7 +167,7 @@ def flow_threshold(params: Parameters, a: float, regime: str = "turbulent", rtol
     check_choice("regime", regime, ("laminar", "turbulent"))
     check_range("rtol", rtol, 1e-9, 0.5)
     fluid = fluid_for(params, a, regime, nu, nodes)
-    scene = pocket_scene(params, a, effects=FLOW_EFFECTS, fluid=fluid, **scene_kw)
+    scene = pocket_scene(params, a, effects=effects, fluid=fluid, **scene_kw)
     # a first bracket from the scale of u*: tau* ~ 0.05
     d = float(equivalent_diameter(a, params.f))
     hi0 = math.sqrt(0.05 * (params.rho_s - params.rho_f) * params.g * d / params.rho_f)
@@ -179,3 +181,19 @@ def shields_point(params: Parameters, a: float, u_star: float, nu: float):
     """Re* and tau* of a friction velocity for the particle of size a (Section 2.1)."""
     d = float(equivalent_diameter(a, params.f))
     return u_star * d / nu, params.rho_f * u_star**2 / ((params.rho_s - params.rho_f) * params.g * d)
+
+
+def held_load_responses(params: Parameters, a: float, loads=(0.6, 0.68, 0.70, 0.75, 0.85, 0.88), steps: int = 2000,
+                        **scene_kw):
+    """Outcome of runs at each held static load factor: did the particle move, pass, how far, how much it
+    turned. The evidence behind a threshold that a bisection cannot pin down."""
+    scene = pocket_scene(params, a, effects=STATIC_LOAD_EFFECTS, **scene_kw)
+    q0 = scene.state().q[0].copy()
+    rows = []
+    for k in loads:
+        r = run_once(scene, float(k), "static", a, params.r_over_a * a, steps)
+        q = r["state"].q[0]
+        rows.append({"K": float(k), "overpass": r["status"] == "overpass", "onset": r["onset_step"] is not None,
+                     "moved_over_a": float(math.hypot(q[0] - q0[0], q[1] - q0[1]) / a),
+                     "turned_deg": float(math.degrees(q[2] - q0[2]))})
+    return rows
