@@ -425,23 +425,28 @@ def _apply_terms(terms, nt, didx, x, y):
 
 
 @jit
-def _solve_newton(terms, nt, didx, mdiag, rhs):
-    """Solve (M + sum of rank-one terms) x = rhs: dense for small systems, BiCGSTAB otherwise."""
+def _solve_newton(terms, nt, didx, mdiag, rhs, jac):
+    """Solve (M + sum of rank-one terms) x = rhs: dense for small systems (``jac`` is the work
+    matrix), BiCGSTAB otherwise."""
     ndof = rhs.shape[0]
     if ndof <= 90:
-        jac = np.zeros((ndof, ndof))
+        jac[:, :] = 0.0
         for d in range(ndof):
             jac[d, d] = mdiag[d]
-        e = np.zeros(ndof)
-        col = np.zeros(ndof)
-        for d in range(ndof):
-            e[d] = 1.0
-            for k in range(ndof):
-                col[k] = 0.0
-            _apply_terms(terms, nt, didx, e, col)
-            for k in range(ndof):
-                jac[k, d] += col[k]
-            e[d] = 0.0
+        for t in range(nt):
+            c = terms[t, 0]
+            for sr in range(2):
+                br = int(terms[t, 1 + sr])
+                if br < 0 or didx[br] < 0:
+                    continue
+                for sc in range(2):
+                    bc = int(terms[t, 1 + sc])
+                    if bc < 0 or didx[bc] < 0:
+                        continue
+                    for r in range(3):
+                        ur = c * terms[t, 3 + 3 * sr + r]
+                        for k in range(3):
+                            jac[3 * didx[br] + r, 3 * didx[bc] + k] += ur * terms[t, 9 + 3 * sc + k]
         return _solve_dense(jac, rhs)
     # BiCGSTAB, preconditioned by the inverse 3x3 diagonal blocks (one per body) of M + terms
     nb = ndof // 3
@@ -564,6 +569,7 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
     nterm = np.zeros(1, dtype=np.int64)
     f = np.zeros((n, 3))
     rhs = np.empty(ndof)
+    jac = np.empty((ndof, ndof)) if ndof <= 90 else np.empty((1, 1))
     tol = par[P_NEWTON_TOL]
     vscale = par[P_G] * dt
     converged = False
@@ -595,7 +601,7 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
         if it > 0 and rmax <= tol * max(wmax, vscale):
             converged = True  # the last update already satisfies the step equations
             break
-        if not _solve_newton(terms, nterm[0], didx, mdiag, rhs):
+        if not _solve_newton(terms, nterm[0], didx, mdiag, rhs, jac):
             break
         lam = 1.0
         if contacts_on:
