@@ -77,7 +77,7 @@ distclean: clean
 # reads them. `make book` makes a quick work-precision run only when none is there.
 bench: $(STAMP)
 	$(PY) -m incipient.benchmarks --out $(GEN)/bench/benchmarks.json
-	$(PY) -m incipient.workprecision --level full --out $(GEN)/bench/workprecision.json
+	$(PY) -m incipient.workprecision --level full --out $(GEN)/bench/workprecision.json --plots $(GEN)/bench
 
 $(GEN)/bench/workprecision.json: | $(STAMP)
 	$(PY) -m incipient.workprecision --level quick --out $@

@@ -13,7 +13,8 @@ from matplotlib.patches import Circle
 
 from .reference_curves import reference_band, reference_curves
 
-__all__ = ["MODE_COLORS", "draw_shields_panel", "draw_pocket", "draw_reference"]
+__all__ = ["MODE_COLORS", "draw_shields_panel", "draw_pocket", "draw_reference", "draw_work_precision",
+           "draw_stability_map", "work_precision_figures"]
 
 MODE_COLORS = {"rolling": "tab:blue", "sliding": "tab:orange", "special": "tab:green"}
 MODE_LABELS = {"rolling": "rolling (r)", "sliding": "sliding (s)", "special": "special case (sc)"}
@@ -130,3 +131,72 @@ def draw_pocket(ax, pk, mechanism=None, level_over_d=0.2, scale=0.6):
     ax.set_xlim(-2.6 * r - 0.2, 2.6 * r + 0.2)
     ax.set_ylim(-0.3 * r, max(g[1] + 1.4, 2.0 * r))
     ax.axis("off")
+
+
+def draw_work_precision(ax, sweep, label_fmt="{}"):
+    """One work-precision line: relative error against wall time, each point labelled by its setting."""
+    rows = [r for r in sweep["rows"] if r["error"] is not None]
+    x = [r["seconds"] for r in rows]
+    y = [max(r["error"], 1e-17) for r in rows]
+    ax.loglog(x, y, "o-", label=sweep["knob"])
+    for r, xi, yi in zip(rows, x, y):
+        ax.annotate(label_fmt.format(r["setting"]), (xi, yi), fontsize=6, xytext=(2, 2), textcoords="offset points")
+    ax.set_xlabel("wall time (s)")
+    ax.set_ylabel("relative error")
+    ax.set_title(sweep["knob"], fontsize=9)
+
+
+def draw_stability_map(axs, stability):
+    """The stability map of :func:`incipient.workprecision.stability_map`, one axis per integrator."""
+    colors = {"accurate": "tab:green", "inaccurate": "gold", "unstable": "tab:red"}
+    for ax, integ in zip(axs, ("implicit", "explicit")):
+        rows = [r for r in stability["rows"] if r["integrator"] == integ]
+        for verdict, c in colors.items():
+            sel = [r for r in rows if r["verdict"] == verdict]
+            ax.scatter([r["t_c"] for r in sel], [r["dt"] for r in sel], c=c, s=120, marker="s", label=verdict)
+        tc = np.geomspace(1e-8, 1e-2, 10)
+        ax.plot(tc, 2 * tc, "k--", lw=0.8, label="Δt = 2 t_c (explicit limit)")
+        for p in stability["paper"]:
+            ax.plot(p["t_c"], p["dt"], "k*", ms=12)
+            ax.annotate(f"paper, a = {p['a']:g} m", (p["t_c"], p["dt"]), fontsize=7, xytext=(4, -10),
+                        textcoords="offset points")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("contact period t_c = sqrt(m/K_N) (s)")
+        ax.set_title(integ)
+    axs[0].set_ylabel("time step Δt (s)")
+    axs[-1].legend(fontsize=7, loc="lower right")
+
+
+def work_precision_figures(wp):
+    """The three figures of the accuracy chapter from one work-precision measurement (a dict)."""
+    import matplotlib.pyplot as plt
+
+    figs = {}
+    fig, axs = plt.subplots(2, 2, figsize=(10, 7))
+    for ax, sweep in zip(axs.flat, wp["analytic"]):
+        draw_work_precision(ax, sweep)
+    fig.suptitle("analytic model: error of τ* against wall time", fontsize=10)
+    fig.tight_layout()
+    figs["analytic"] = fig
+    fig, axs = plt.subplots(2, 3, figsize=(12, 6.5))
+    for ax, sweep in zip(axs.flat, wp["dem"]):
+        draw_work_precision(ax, sweep, "{:g}")
+    ax = axs.flat[-1]
+    iv = wp["integrators"]
+    for integ, mk in (("implicit", "o"), ("explicit", "s")):
+        rows = [r for r in iv["rows"] if r["integrator"] == integ and r["error"] is not None]
+        ax.loglog([r["seconds"] for r in rows], [max(r["error"], 1e-17) for r in rows], mk + "-", label=integ)
+        for r in rows:
+            ax.annotate(f"Δt/T={r['dt_over_period']:.2g}", (r["seconds"], max(r["error"], 1e-17)), fontsize=6)
+    ax.set_title(f"implicit vs explicit: energy error over {iv['t_end']:g} s of bouncing", fontsize=9)
+    ax.set_xlabel("wall time (s)")
+    ax.legend(fontsize=7)
+    fig.suptitle("DEM: error of the onset load factor K (static load, f = 0.75, α = 15°, a = 1 mm)", fontsize=10)
+    fig.tight_layout()
+    figs["dem"] = fig
+    fig, axs = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+    draw_stability_map(axs, wp["stability"])
+    fig.tight_layout()
+    figs["stability"] = fig
+    return figs

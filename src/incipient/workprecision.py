@@ -109,6 +109,32 @@ def whole_job():
     return {"knob": "whole job: analytic panel (and nine) at each preset", "unit": "preset", "rows": rows}
 
 
+def whole_job_dem(level: str):
+    """The whole job with the DEM: one panel's DEM points (and, at the full level, all nine panels')
+    at each DEM preset; error of the overpass tau* against the reference preset."""
+    from .dem.points import panel_dem_points
+    from .dem.threshold import DEM_PRESETS
+
+    panels = [(0.75, 15.0)] if level == "quick" else [(f, al) for f in (1.0, 0.75, 0.5) for al in (0.0, 15.0, 35.0)]
+    sizes = 2 if level == "quick" else 4
+    results = {}
+    times = {}
+    for name in ("reference", "default", "fast"):
+        t = time.perf_counter()
+        results[name] = {fa: panel_dem_points(Parameters(f=fa[0], alpha_deg=fa[1]), sizes=sizes, progress=False,
+                                              **DEM_PRESETS[name]) for fa in panels}
+        times[name] = time.perf_counter() - t
+    rows = []
+    for name in ("fast", "default", "reference"):
+        errs = []
+        for fa in panels:
+            for p, r in zip(results[name][fa], results["reference"][fa]):
+                errs.append(abs(p["tau_star"] / r["tau_star"] - 1))
+        rows.append({"setting": name, "error": max(max(errs), 1e-17) if errs else None, "seconds": times[name],
+                     "panels": len(panels), "points_per_panel": sizes, **DEM_PRESETS[name]})
+    return {"knob": f"whole job: DEM points of {len(panels)} panel(s) at each preset", "unit": "preset", "rows": rows}
+
+
 def dem_knobs(level: str):
     """DEM: time step, stiffness, Newton tolerance, bisection tolerance, hold duration; on the static
     onset load factor K of f = 0.75, alpha = 15 deg, a = 1 mm (rolling; analytic K known)."""
@@ -216,7 +242,8 @@ def measure(level: str = "quick") -> dict:
     t0 = time.perf_counter()
     out = {"machine": machine(), "level": level,
            "analytic": [analytic_nodes(), analytic_rtol(), analytic_points(), whole_job()],
-           "dem": dem_knobs(level), "integrators": implicit_vs_explicit(level), "stability": stability_map(level)}
+           "dem": dem_knobs(level), "integrators": implicit_vs_explicit(level), "stability": stability_map(level),
+           "whole_dem": whole_job_dem(level)}
     out["seconds"] = time.perf_counter() - t0
     return out
 
@@ -225,6 +252,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--level", choices=("quick", "full"), default="quick")
     ap.add_argument("--out", required=True)
+    ap.add_argument("--plots", default=None, help="folder for the work-precision diagrams (PNG)")
     args = ap.parse_args(argv)
     res = measure(args.level)
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
@@ -233,6 +261,16 @@ def main(argv=None) -> int:
         json.dump(res, fh, indent=2)
     os.replace(tmp, args.out)
     print(f"work-precision ({args.level}) measured in {res['seconds']:.1f} s -> {args.out}")
+    if args.plots:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        from .plotting import work_precision_figures
+        from .provenance import atomic_save
+
+        for name, fig in work_precision_figures(res).items():
+            atomic_save(fig, os.path.join(args.plots, f"workprecision_{name}.png"), dpi=110)
+        print(f"diagrams -> {args.plots}/workprecision_*.png")
     return 0
 
 

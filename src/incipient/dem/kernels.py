@@ -120,6 +120,18 @@ def broad_phase(q, dyn, a, walls_x, walls_nx, margin, flags, keys):
 
 
 @jit
+def _candidates(q, v, dyn, a, walls_x, walls_nx, dt, flags, keys):
+    """Candidate contacts of a step: the broad phase with a margin that covers the step's motion."""
+    vmax = 0.0
+    amin = 1e300
+    for i in range(q.shape[0]):
+        amin = min(amin, a[i])
+        if dyn[i]:
+            vmax = max(vmax, abs(v[i, 0]) + abs(v[i, 1]) + abs(v[i, 2]) * a[i])
+    return broad_phase(q, dyn, a, walls_x, walls_nx, 2.0 * dt * vmax + 0.25 * amin, flags, keys)
+
+
+@jit
 def _geometry(key, q, a, b, walls_x, walls_nx, psi0, out):
     """Gap and generalized gradients of one candidate contact at positions q.
 
@@ -540,13 +552,7 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
     cap = ckeys.shape[0]
     keys = np.empty(cap, dtype=np.int64)
     if contacts_on:
-        vmax = 0.0
-        amin = 1e300
-        for i in range(n):
-            amin = min(amin, a[i])
-            if dyn[i]:
-                vmax = max(vmax, abs(v[i, 0]) + abs(v[i, 1]) + abs(v[i, 2]) * a[i])
-        m = broad_phase(q, dyn, a, walls_x, walls_nx, 2.0 * dt * vmax + 0.25 * amin, flags, keys)
+        m = _candidates(q, v, dyn, a, walls_x, walls_nx, dt, flags, keys)
     xi0 = np.empty(m)
     psi0 = np.empty(m)
     _merge_history(keys, m, ckeys, cxi, cpsi, cn[0], xi0, psi0)
@@ -684,13 +690,7 @@ def forces_at(q, v, dyn, a, b, mass, vol, deq, axial, broad, loaded, walls_x, wa
                     counters, f)
     m = 0
     if flags & NORMAL:
-        vmax = 0.0
-        amin = 1e300
-        for i in range(n):
-            amin = min(amin, a[i])
-            if dyn[i]:
-                vmax = max(vmax, abs(v[i, 0]) + abs(v[i, 1]) + abs(v[i, 2]) * a[i])
-        m = broad_phase(q, dyn, a, walls_x, walls_nx, 2.0 * dt * vmax + 0.25 * amin, flags, keys)
+        m = _candidates(q, v, dyn, a, walls_x, walls_nx, dt, flags, keys)
     xi0 = np.empty(m)
     psi0 = np.empty(m)
     _merge_history(keys, m, ckeys, cxi, cpsi, cn[0], xi0, psi0)
