@@ -20,7 +20,7 @@ PANELS := $(foreach p,$(PANEL_NAMES),$(GEN)/panels/$(p)/panel.ipynb)
 DEM ?= True
 JOBS ?= 2
 
-.PHONY: all setup test check book figures bench clean distclean
+.PHONY: all setup test check book figures bench clean distclean FORCE
 
 all: book
 
@@ -40,7 +40,12 @@ test: $(STAMP)
 
 # One panel: rerun when its parameters, the notebook or the library change. papermill writes a
 # temporary notebook that is renamed at the end, so an interrupted run keeps the previous result.
-$(GEN)/panels/%/panel.ipynb: notebooks/params/%.yaml $(PANEL_NB) $(SRC) | $(STAMP)
+# The DEM switch is remembered in a file, so that changing it reruns the panels.
+$(GEN)/dem-flag: FORCE
+	@mkdir -p $(@D)
+	@echo "$(DEM)" | cmp -s - $@ || echo "$(DEM)" > $@
+
+$(GEN)/panels/%/panel.ipynb: notebooks/params/%.yaml $(PANEL_NB) $(SRC) $(GEN)/dem-flag | $(STAMP)
 	@mkdir -p $(@D)
 	@echo "panel $*"
 	cd $(@D) && $(CURDIR)/$(BIN)/papermill --log-level WARNING --no-progress-bar $(CURDIR)/$(PANEL_NB) \

@@ -9,7 +9,7 @@ execute:
   # Pages are executed and their outputs cached; `make book` clears the cache when src/ changes
   # (jupyter-cache keys on the page's code only). The papermill panels arrive executed.
   execute_notebooks: cache
-  exclude_patterns: ["_generated/*"]
+  exclude_patterns: ["_generated/**", "*/panel.ipynb"]
   timeout: 900
   allow_errors: false
   raise_on_error: true
