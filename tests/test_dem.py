@@ -231,3 +231,10 @@ def test_dem_cli_bench(capsys):
     assert main(["dem", "bench", "--steps", "200", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert set(d) >= {"scene", "bodies", "steps", "us_per_step"}
+
+
+def test_settle_only_if_asked_then_threshold():
+    params = Parameters(f=0.5, alpha_deg=35.0)
+    assert not static_threshold(params, 1e-3).at_rest
+    res = static_threshold(params, 1e-3, settle=True)
+    assert res.at_rest and res.onset is not None and res.mechanism.startswith("settled from alpha = 35")

@@ -72,7 +72,8 @@ def draw_shields_panel(ax, pk, curves, band_curves=None, dem_points=None, title=
     if not pk.at_rest:
         lo, hi = pk.hold_range
         rng = "for no load" if lo is None else f"only for {lo:.2f} ≤ K ≤ {hi:.2f}"
-        ax.text(0.5, 0.5, f"not at rest without flow\n(held {rng})", transform=ax.transAxes,
+        extra = "\nDEM points: after settling" if dem_points else ""
+        ax.text(0.5, 0.5, f"not at rest without flow\n(held {rng}){extra}", transform=ax.transAxes,
                 ha="center", va="center", fontsize=10, color="darkred",
                 bbox=dict(boxstyle="round", fc="white", ec="darkred"))
     if title:

@@ -50,13 +50,14 @@ def panel_dem_points(params: Parameters, sizes: int = 4, cache_dir=None, progres
     """DEM threshold points (overpass and onset) of one panel, as a list of dicts.
 
     Each dict has ``regime``, ``a_m``, ``u_star_m_s``, ``re_star``, ``tau_star`` (overpass),
-    ``tau_star_onset``, ``mechanism``, ``seconds``. A pose not at rest gives no points.
+    ``tau_star_onset``, ``mechanism``, ``seconds``. A pose not at rest gives no points unless
+    ``settle=True`` is among the settings (the particle then first settles to where it rests).
     """
     from ..pocket import pocket
 
     pk = pocket(params.f, params.alpha_deg, params.phi_deg, params.r_over_a)
-    if not pk.at_rest:
-        return []
+    if not pk.at_rest and not settings.get("settle"):
+        return []  # not at rest without flow; settle=True lets it find its rest orientation first
     cache = Path(cache_dir) if cache_dir is not None else None
     points = []
     todo = dem_sizes(params, sizes)

@@ -24,7 +24,8 @@ from ..pocket import pocket
 from ..validation import check_choice, check_positive, check_range
 from .scenes import FLOW_EFFECTS, STATIC_LOAD_EFFECTS, fluid_for, pocket_scene
 
-__all__ = ["DemThreshold", "static_threshold", "flow_threshold", "run_once", "DEM_PRESETS", "held_load_responses"]
+__all__ = ["DemThreshold", "static_threshold", "flow_threshold", "run_once", "settle", "DEM_PRESETS",
+           "held_load_responses"]
 
 #: DEM accuracy presets (the accuracy chapter of the book measures what each costs and gives).
 DEM_PRESETS = {
@@ -53,9 +54,11 @@ class DemThreshold:
         return dict(self.__dict__)
 
 
-def run_once(scene, value, load, a, x_stop, duration_steps, record=False):
-    """One run at a fixed load ``value`` (K for 'static', u* for 'flow'). Returns the run's dict."""
-    st = scene.state()
+def run_once(scene, value, load, a, x_stop, duration_steps, record=False, start=None):
+    """One run at a fixed load ``value`` (K for 'static', u* for 'flow'), from the scene's initial state
+    or from a copy of ``start``. Returns the run's dict."""
+    st = scene.state() if start is None else start.copy()
+    st.t = 0.0
     kw = dict(watch=0, x_stop=x_stop, onset_dist=0.01 * a, onset_rot=0.01)
     if record:
         kw.update(stride=max(1, duration_steps // 400), max_rows=401)
@@ -69,13 +72,30 @@ def run_once(scene, value, load, a, x_stop, duration_steps, record=False):
     return out
 
 
-def _bisect(scene, load, a, x_stop, steps, hi0, rtol, want):
+def settle(scene, a, max_steps=80000, window=2000):
+    """Let the particle (body 0) find the orientation where it is at rest, without load.
+
+    Runs in windows of ``window`` steps until a window moves it less than 1e-5 a and turns it less than
+    1e-5 rad. Returns the settled state, or None if it leaves the pocket or does not settle."""
+    st = scene.state()
+    for _ in range(max_steps // window):
+        q0 = st.q[0].copy()
+        out = scene.run(st, window)
+        if out["status"] != "steps" or st.q[0, 1] < 0.0:
+            return None
+        if math.hypot(*(st.q[0, :2] - q0[:2])) < 1e-5 * a and abs(st.q[0, 2] - q0[2]) < 1e-5:
+            st.v[:] = 0.0
+            return st
+    return None
+
+
+def _bisect(scene, load, a, x_stop, steps, hi0, rtol, want, start=None):
     """Smallest value at which ``want`` ('onset' or 'overpass') happens, by bracketing and bisection."""
     lo, hi = 0.0, hi0
     total = 0
     failed = 0
     for _ in range(40):  # grow the bracket until it happens
-        r = run_once(scene, hi, load, a, x_stop, steps)
+        r = run_once(scene, hi, load, a, x_stop, steps, start=start)
         total += r["steps"]
         failed += r["status"] == "failed"
         if (r["onset_step"] is not None) if want == "onset" else r["status"] == "overpass":
@@ -86,7 +106,7 @@ def _bisect(scene, load, a, x_stop, steps, hi0, rtol, want):
     last = r
     while hi - lo > rtol * hi:
         mid = 0.5 * (lo + hi)
-        r = run_once(scene, mid, load, a, x_stop, steps)
+        r = run_once(scene, mid, load, a, x_stop, steps, start=start)
         total += r["steps"]
         failed += r["status"] == "failed"
         if (r["onset_step"] is not None) if want == "onset" else r["status"] == "overpass":
@@ -110,26 +130,35 @@ def _describe(params, a, onset_run, overpass_run):
     return ("turned %.1f deg while passing" % turned), turned, contacts
 
 
-def _search(params, a, load, scene, hi0, rtol, duration):
+def _search(params, a, load, scene, hi0, rtol, duration, settle_first=False):
     t0 = time.perf_counter()
     r = params.r_over_a * a
     steps = max(400, int(math.ceil(duration * math.sqrt(a / params.g) / scene.dt)))
     pk = pocket(params.f, params.alpha_deg, params.phi_deg, params.r_over_a)
     rest = run_once(scene, 0.0, load, a, r, steps)
     at_rest = rest["onset_step"] is None and rest["status"] != "overpass"
+    start = None
+    settled_note = ""
+    if not at_rest and settle_first:
+        start = settle(scene, a)
+        if start is not None:
+            at_rest = True
+            settled_note = (f"settled from alpha = {params.alpha_deg:g} to "
+                            f"{math.degrees(start.q[0, 2]):.1f} deg; ")
     if not at_rest:
         return DemThreshold(load, None, None, False, "not at rest without load" +
                             ("" if not pk.at_rest else " (the analytic statics says it is)"),
                             None, None, rest["steps"], time.perf_counter() - t0, int(rest["status"] == "failed"))
-    onset, n1, f1, onset_run = _bisect(scene, load, a, r, steps, hi0, rtol, "onset")
-    over, n2, f2, over_run = _bisect(scene, load, a, r, steps, hi0, rtol, "overpass")
+    onset, n1, f1, onset_run = _bisect(scene, load, a, r, steps, hi0, rtol, "onset", start)
+    over, n2, f2, over_run = _bisect(scene, load, a, r, steps, hi0, rtol, "overpass", start)
     # the mechanism: rerun at the overpass load with a record of the passage
     mech, turned, contacts = "no overpass", None, None
     if over is not None:
-        rec_run = run_once(scene, over, load, a, r, steps, record=True)
+        rec_run = run_once(scene, over, load, a, r, steps, record=True, start=start)
         onset_run = onset_run or rec_run
         rows = rec_run["record"]
-        turned = math.degrees(float(rec_run["state"].q[0, 2]) - math.radians(params.alpha_deg))
+        th0 = float(start.q[0, 2]) if start is not None else math.radians(params.alpha_deg)
+        turned = math.degrees(float(rec_run["state"].q[0, 2]) - th0)
         k_on = rec_run["onset_step"]
         contacts = None
         if k_on is not None and len(rows):
@@ -137,27 +166,29 @@ def _search(params, a, load, scene, hi0, rtol, duration):
             i = min(len(rows) - 1, max(0, k_on // stride))
             contacts = int(rows[i, 5])
         kept = {None: "", 1: "one contact kept (B lost)", 2: "both contacts kept"}.get(contacts, f"{contacts} contacts")
-        mech = f"{kept}, turned {turned:+.1f} deg to pass".lstrip(", ")
+        mech = settled_note + f"{kept}, turned {turned:+.1f} deg to pass".lstrip(", ")
     return DemThreshold(load, onset, over, True, mech, turned, contacts, rest["steps"] + n1 + n2,
                         time.perf_counter() - t0, int(rest["status"] == "failed") + f1 + f2)
 
 
 def static_threshold(params: Parameters, a: float, rtol: float = 1e-3, duration: float = 200.0,
-                     effects=STATIC_LOAD_EFFECTS, **scene_kw):
+                     effects=STATIC_LOAD_EFFECTS, settle: bool = False, **scene_kw):
     """Load factors ``K = F / (W - lift)`` (no flow, so lift = 0) at onset and at overpass.
 
     ``duration`` is the length of each fixed-load run in units of sqrt(a/g) (at least 400 steps).
+    A pose that is not at rest without load gives no threshold, unless ``settle`` asks to let the
+    particle first find the orientation where it is at rest (:func:`settle`).
     Returns a :class:`DemThreshold` with ``onset`` = K_onset and ``overpass`` = K_overpass.
     """
     a = check_positive("a", a, "m")
     check_range("rtol", rtol, 1e-9, 0.5)
     scene = pocket_scene(params, a, effects=effects, **scene_kw)
-    return _search(params, a, "static", scene, 0.5, rtol, duration)
+    return _search(params, a, "static", scene, 0.5, rtol, duration, settle)
 
 
 def flow_threshold(params: Parameters, a: float, regime: str = "turbulent", rtol: float = 1e-3,
                    duration: float = 200.0, nu: float | None = None, nodes: int = 16, effects=FLOW_EFFECTS,
-                   **scene_kw):
+                   settle: bool = False, **scene_kw):
     """Friction velocity u* at onset and at overpass under the flow (drag, lift, submerged weight).
 
     The fluid forces are the analytic library's (Eqs. 2-8) at the particle's current pose. Returns a
@@ -171,7 +202,7 @@ def flow_threshold(params: Parameters, a: float, regime: str = "turbulent", rtol
     # a first bracket from the scale of u*: tau* ~ 0.05
     d = float(equivalent_diameter(a, params.f))
     hi0 = math.sqrt(0.05 * (params.rho_s - params.rho_f) * params.g * d / params.rho_f)
-    res = _search(params, a, "flow", scene, hi0, rtol, duration)
+    res = _search(params, a, "flow", scene, hi0, rtol, duration, settle)
     res.nu = fluid.nu
     res.regime = regime
     return res
