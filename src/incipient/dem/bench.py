@@ -30,7 +30,7 @@ def bench_scene(scene: str = "pocket", bodies: int | None = None, steps: int | N
     else:
         raise ValueError(f"scene must be 'pocket' or 'bed', got {scene!r}")
     st = sc.state()
-    sc.run(st, 5, **kw)  # warm-up: compile or load the cache, settle the first contacts
+    sc.run(st, 20, **kw)  # warm-up: compile or load the cache, settle the first contacts
     t = time.perf_counter()
     out = sc.run(st, steps, **kw)
     seconds = time.perf_counter() - t
