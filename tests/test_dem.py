@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from incipient import Parameters, pocket
-from incipient.dem import Body, Fluid, Scene
+from incipient.dem import Body, Scene
 from incipient.dem.contact import pair_geometry
 from incipient.dem.kernels import C_DRAG, C_LIFT
 from incipient.dem.scenes import (FLOW_EFFECTS, bed_scene, bounce_scene, fluid_for, free_fall_scene, pocket_scene,
@@ -133,8 +133,6 @@ def test_contact_history_resets_when_contact_opens():
     seen_open = False
     for _ in range(400):
         sc.step(st)
-        for k in range(st.n_contacts[0]):
-            g = None
         # a candidate that is not touching carries no spring
         from incipient.dem.kernels import _geometry
         geo = np.empty(16)

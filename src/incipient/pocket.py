@@ -312,7 +312,6 @@ def special_case(pose: Pose, phi_deg=15.0) -> Mechanism:
     if beta + phi >= 90.0:
         return Mechanism("special", None, False, "beta_A + phi >= 90 deg: no drag can push it over A")
     k = math.tan(math.radians(beta + phi))
-    mu = math.tan(math.radians(phi))
     m = pose.normal_down
     t = _perp(m)
     up = t if t[1] >= 0 else -t  # the slide goes up the tangent at A

@@ -685,7 +685,6 @@ def forces_at(q, v, dyn, a, b, mass, vol, deq, axial, broad, loaded, walls_x, wa
     Used by the explicit baseline and by ``Scene.evaluate``. Fills ``f[n, 3]``, the candidate keys,
     their geometry and spring forces; returns the number of candidates.
     """
-    n = q.shape[0]
     external_forces(q, dyn, a, b, mass, vol, deq, axial, broad, loaded, par, gx, gw, u_star, load_k, flags,
                     counters, f)
     m = 0
@@ -839,15 +838,17 @@ def run(implicit, q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
 
     Body ``watch`` (>= 0) is watched: the first step where its centroid moved ``onset_dist`` or turned
     ``onset_rot`` from its start is the onset; the run stops when its centroid passes ``x_stop``
-    (overpass). Every ``stride`` steps a row ``(t, x, y, theta, energy-free kinetic, contacts)`` of the
-    watched body goes to ``record``. Returns ``(status, steps, onset_step, rows)``: status 0 ran out of
-    steps, 1 overpass, 2 a step failed even with sub-steps, 3 non-finite state or left the bed.
+    (overpass). Every ``stride`` steps a row ``(t, x, y, theta, kinetic energy, contacts)`` of the
+    watched body goes to ``record``. Returns ``(status, steps, onset_step, rows, onset_contacts)``:
+    status 0 ran out of steps, 1 overpass, 2 a step failed even with sub-steps, 3 non-finite state or
+    left the bed; ``onset_contacts`` the number of touching contacts at the onset step.
     """
     dt = par[P_DT]
     x0 = q[watch, 0] if watch >= 0 else 0.0
     y0 = q[watch, 1] if watch >= 0 else 0.0
     t0 = q[watch, 2] if watch >= 0 else 0.0
     onset = -1
+    onset_contacts = -1
     rows = 0
     for s in range(n_steps):
         t = (s + 0.5) * dt
@@ -855,13 +856,14 @@ def run(implicit, q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
                      walls_nx, par, gx, gw, flags, counters, ckeys, cxi, cpsi, cn, dt, min(u0 + u_rate * t, u_max),
                      min(k0 + k_rate * t, k_max), max_depth)
         if not ok:
-            return 2, s, onset, rows
+            return 2, s, onset, rows, onset_contacts
         if watch >= 0:
             x, y, th = q[watch, 0], q[watch, 1], q[watch, 2]
             if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(th)) or y < -10.0 * a[watch]:
-                return 3, s + 1, onset, rows
+                return 3, s + 1, onset, rows, onset_contacts
             if onset < 0 and (math.hypot(x - x0, y - y0) >= onset_dist or abs(th - t0) >= onset_rot):
                 onset = s + 1
+                onset_contacts = counters[C_CONTACTS]
             if stride > 0 and (s % stride == 0) and rows < record.shape[0]:
                 record[rows, 0] = (s + 1) * dt
                 record[rows, 1] = x
@@ -871,5 +873,5 @@ def run(implicit, q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
                 record[rows, 5] = counters[C_CONTACTS]
                 rows += 1
             if x >= x_stop:
-                return 1, s + 1, onset, rows
-    return 0, n_steps, onset, rows
+                return 1, s + 1, onset, rows, onset_contacts
+    return 0, n_steps, onset, rows, onset_contacts

@@ -256,11 +256,12 @@ class Scene:
         a record). Ramps are ``value(t) = min(start + rate t, max)`` with t counted from the state's time.
 
         Returns a dict with ``status`` ('steps', 'overpass', 'failed', 'escaped'), ``steps``,
-        ``onset_step`` (or None) and ``record`` (rows t, x, y, theta, kinetic energy, contacts).
+        ``onset_step`` and ``onset_contacts`` (or None) and ``record`` (rows t, x, y, theta, kinetic
+        energy, contacts).
         """
         n_steps = check_int("n_steps", n_steps, 0)
         record = np.zeros((max(max_rows, 1), 6))
-        status, steps, onset, rows = kr.run(self.integrator == "implicit", *self._args(st), n_steps,
+        status, steps, onset, rows, onset_contacts = kr.run(self.integrator == "implicit", *self._args(st), n_steps,
                                             float(u_star) + float(u_rate) * st.t, float(u_rate), float(u_max),
                                             float(load_k) + float(load_rate) * st.t, float(load_rate),
                                             float(load_max),
@@ -269,7 +270,7 @@ class Scene:
         st.t += steps * self.dt
         names = {0: "steps", 1: "overpass", 2: "failed", 3: "escaped"}
         return {"status": names[int(status)], "steps": int(steps), "onset_step": None if onset < 0 else int(onset),
-                "record": record[:rows].copy()}
+                "onset_contacts": None if onset < 0 else int(onset_contacts), "record": record[:rows].copy()}
 
     def evaluate(self, st: State, u_star: float = 0.0, load_k: float = 0.0) -> np.ndarray:
         """Generalized forces (Fx, Fy, M) on every body at the state's pose, without stepping."""

@@ -16,8 +16,6 @@ import math
 import time
 from dataclasses import dataclass
 
-import numpy as np
-
 from ..geometry import equivalent_diameter
 from ..parameters import Parameters
 from ..pocket import pocket
@@ -116,20 +114,6 @@ def _bisect(scene, load, a, x_stop, steps, hi0, rtol, want, start=None):
     return hi, total, failed, last
 
 
-def _describe(params, a, onset_run, overpass_run):
-    """Mechanism seen: which contacts were kept at onset and how far the particle turned to pass."""
-    if overpass_run is None:
-        return "no overpass", None, None
-    th0 = math.radians(params.alpha_deg)
-    turned = math.degrees(float(overpass_run["state"].q[0, 2]) - th0)
-    contacts = None
-    if onset_run is not None:
-        st = onset_run["state"]
-        contacts = int(st.n_contacts[0] and np.sum(st.xi[: st.n_contacts[0]] != 0.0))
-    rec = overpass_run.get("record")
-    return ("turned %.1f deg while passing" % turned), turned, contacts
-
-
 def _search(params, a, load, scene, hi0, rtol, duration, settle_first=False):
     t0 = time.perf_counter()
     r = params.r_over_a * a
@@ -139,7 +123,8 @@ def _search(params, a, load, scene, hi0, rtol, duration, settle_first=False):
     at_rest = rest["onset_step"] is None and rest["status"] != "overpass"
     start = None
     settled_note = ""
-    if not at_rest and settle_first:
+    if settle_first and not (at_rest and pk.at_rest):
+        # settle when either statics says it is not at rest: a slow creep can outlast one rest run
         start = settle(scene, a)
         if start is not None:
             at_rest = True
@@ -155,16 +140,9 @@ def _search(params, a, load, scene, hi0, rtol, duration, settle_first=False):
     mech, turned, contacts = "no overpass", None, None
     if over is not None:
         rec_run = run_once(scene, over, load, a, r, steps, record=True, start=start)
-        onset_run = onset_run or rec_run
-        rows = rec_run["record"]
         th0 = float(start.q[0, 2]) if start is not None else math.radians(params.alpha_deg)
         turned = math.degrees(float(rec_run["state"].q[0, 2]) - th0)
-        k_on = rec_run["onset_step"]
-        contacts = None
-        if k_on is not None and len(rows):
-            stride = max(1, steps // 400)
-            i = min(len(rows) - 1, max(0, k_on // stride))
-            contacts = int(rows[i, 5])
+        contacts = rec_run["onset_contacts"]
         kept = {None: "", 1: "one contact kept (B lost)", 2: "both contacts kept"}.get(contacts, f"{contacts} contacts")
         mech = settled_note + f"{kept}, turned {turned:+.1f} deg to pass".lstrip(", ")
     return DemThreshold(load, onset, over, True, mech, turned, contacts, rest["steps"] + n1 + n2,
