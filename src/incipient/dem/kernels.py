@@ -237,6 +237,18 @@ def _merge_history(keys, m, keys_prev, xi_prev, psi_prev, nprev, xi0, psi0):
 
 
 @jit
+def _term(terms, nt, coef, bi, bj, u, w):
+    # one rank-one Jacobian term coef * u w^T over the dofs of bodies bi (< 0: a wall) and bj
+    terms[nt, 0] = coef
+    terms[nt, 1] = bi
+    terms[nt, 2] = bj
+    for k in range(6):
+        terms[nt, 3 + k] = u[k]
+        terms[nt, 9 + k] = w[k]
+    return nt + 1
+
+
+@jit
 def _contact_forces(m, geo0, geo1, q0, q1, mass, inertia, didx, xi0, par, flags, fout, xi1, terms, nterm_out, dt):
     """Energy-consistent contact forces over a step, and their Jacobian terms.
 
@@ -291,13 +303,7 @@ def _contact_forces(m, geo0, geo1, q0, q1, mass, inertia, didx, xi0, par, flags,
                 fout[bi, k] += nbar * gbar[k]
             if didx[bj] >= 0:
                 fout[bj, k] += nbar * gbar[3 + k]
-        terms[nt, 0] = -0.5 * dt * dt * dn
-        terms[nt, 1] = bi
-        terms[nt, 2] = bj
-        for k in range(6):
-            terms[nt, 3 + k] = gbar[k]
-            terms[nt, 9 + k] = geo1[c, 1 + k]
-        nt += 1
+        nt = _term(terms, nt, -0.5 * dt * dt * dn, bi, bj, gbar, geo1[c, 1:7])
         if flags & FRICTION:
             mu = par[P_MUW] if is_wall else par[P_MU]
             ds = 0.0
@@ -310,15 +316,9 @@ def _contact_forces(m, geo0, geo1, q0, q1, mass, inertia, didx, xi0, par, flags,
             t0 = kt * xi0[c]
             t1 = t0 + kt * ds
             cap = mu * kn * max(-g1, 0.0)
-            terms[nt, 1] = bi
-            terms[nt, 2] = bj
             if abs(t1) <= cap:  # stick: the spring at its mean force over the step
                 tbar = 0.5 * (t0 + t1)
-                terms[nt, 0] = 0.25 * kt * dt * dt
-                for k in range(6):
-                    terms[nt, 3 + k] = gt[k]
-                    terms[nt, 9 + k] = gt[k]
-                nt += 1
+                nt = _term(terms, nt, 0.25 * kt * dt * dt, bi, bj, gt, gt)
             else:
                 # slip (return mapping): elastic part at the spring's mean force, plastic slip at the
                 # capped force, so that friction never adds energy:
@@ -334,19 +334,9 @@ def _contact_forces(m, geo0, geo1, q0, q1, mass, inertia, didx, xi0, par, flags,
                     tbar = 0.5 * (t0 + t1)
                     d_ds = 0.0
                     d_t1 = 0.5
-                terms[nt, 0] = 0.5 * dt * dt * d_ds
-                for k in range(6):
-                    terms[nt, 3 + k] = gt[k]
-                    terms[nt, 9 + k] = gt[k]
-                nt += 1
+                nt = _term(terms, nt, 0.5 * dt * dt * d_ds, bi, bj, gt, gt)
                 if g1 < 0.0:
-                    terms[nt, 0] = -0.5 * dt * dt * d_t1 * sgn * mu * kn
-                    terms[nt, 1] = bi
-                    terms[nt, 2] = bj
-                    for k in range(6):
-                        terms[nt, 3 + k] = gt[k]
-                        terms[nt, 9 + k] = geo1[c, 1 + k]
-                    nt += 1
+                    nt = _term(terms, nt, -0.5 * dt * dt * d_t1 * sgn * mu * kn, bi, bj, gt, geo1[c, 1:7])
             xi1[c] = t1 / kt if g1 < 0.0 else 0.0
             for k in range(3):
                 if not is_wall and didx[bi] >= 0:
