@@ -20,12 +20,12 @@ def bench_scene(scene: str = "pocket", bodies: int | None = None, steps: int | N
     if scene == "pocket":
         sc = pocket_scene(Parameters(f=0.75, alpha_deg=15.0), 1e-3)
         n_bodies = 1
-        steps = check_int("steps", steps or 20000, 1)
+        steps = check_int("steps", 20000 if steps is None else steps, 1)
         kw = dict(load_k=0.3)
     elif scene == "bed":
-        n_bodies = check_int("bodies", bodies or 100, 1)
+        n_bodies = check_int("bodies", 100 if bodies is None else bodies, 1)
         sc = bed_scene(n_bodies)
-        steps = check_int("steps", steps or max(20, 20000 // n_bodies), 1)
+        steps = check_int("steps", max(20, 20000 // n_bodies) if steps is None else steps, 1)
         kw = {}
     else:
         raise ValueError(f"scene must be 'pocket' or 'bed', got {scene!r}")
