@@ -88,12 +88,16 @@ def check_densities(rho_s, rho_f):
 
 def check_int(name: str, value, lo: int, hi: int | None = None) -> int:
     """An integer in [lo, hi]."""
-    if isinstance(value, bool) or not float(value) == math.floor(float(value)):
+    try:
+        as_float = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be an integer, got {value!r}") from None
+    if isinstance(value, bool) or not math.isfinite(as_float) or as_float != math.floor(as_float):
         raise ValueError(f"{name} must be an integer, got {value!r}")
-    v = int(value)
+    v = int(as_float)
     if v < lo or (hi is not None and v > hi):
-        rng = f"[{lo}, {hi}]" if hi is not None else f">= {lo}"
-        raise ValueError(f"{name} must be an integer in {rng}, got {value!r}")
+        rng = f"in [{lo}, {hi}]" if hi is not None else f">= {lo}"
+        raise ValueError(f"{name} must be an integer {rng}, got {value!r}")
     return v
 
 
