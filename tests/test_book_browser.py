@@ -41,13 +41,19 @@ def _wait(driver, script, timeout=30):
 
 
 def test_equations_render_offline(driver):
-    for page in ("hydrodynamics.html", "threshold.html", "pocket.html"):
+    pages = sorted(p.name for p in HTML.glob("*.html") if p.name not in ("genindex.html", "search.html", "index.html"))
+    for page in pages:
         driver.get((HTML / page).as_uri())
-        # MathJax 3 from _static replaces each equation by an mjx-container element
-        n = _wait(driver, "return document.querySelectorAll('mjx-container').length")
-        assert n >= 3, page
-        src = driver.execute_script("return [...document.scripts].map(s => s.src).join(' ')")
-        assert "_static/mathjax/tex-chtml.js" in src and "cdn" not in src.lower()
+        _wait(driver, "return document.readyState === 'complete'")
+        if page in ("hydrodynamics.html", "threshold.html", "pocket.html"):
+            # MathJax 3 from _static replaces each equation by an mjx-container element
+            n = _wait(driver, "return document.querySelectorAll('mjx-container').length")
+            assert n >= 3, page
+            src = driver.execute_script("return [...document.scripts].map(s => s.src).join(' ')")
+            assert "_static/mathjax/tex-chtml.js" in src and "cdn" not in src.lower()
+        # and none of the equations is a MathJax error
+        errors = driver.execute_script("return document.querySelectorAll('mjx-merror').length")
+        assert errors == 0, f"{page}: {errors} equations failed to render"
 
 
 def test_all_nine_figures_load(driver):
