@@ -171,8 +171,6 @@ def panel_curves(params: Parameters, pk: Pocket | None = None):
             continue
         for regime in regimes:
             nu = params.nu_low_re if regime == "laminar" else params.nu
-            if params.regime != "auto":
-                nu = params.nu if regime == "turbulent" else params.nu_low_re
             u, re, tau, v = threshold(mech.K, a, params, regime, nu, factors)
             if params.regime == "auto":
                 keep = re < RE_LAMINAR_MAX if regime == "laminar" else re >= RE_TURBULENT_MIN

@@ -35,6 +35,7 @@ def _finite(name: str, value) -> np.ndarray:
 
 
 def _scalar_or_array(arr: np.ndarray, value):
+    # a float for scalar input, the array otherwise (value kept for the signature's symmetry)
     return float(arr) if arr.ndim == 0 else arr
 
 
