@@ -34,8 +34,8 @@ def _finite(name: str, value) -> np.ndarray:
     return arr
 
 
-def _scalar_or_array(arr: np.ndarray, value):
-    # a float for scalar input, the array otherwise (value kept for the signature's symmetry)
+def _scalar_or_array(arr: np.ndarray):
+    # a float for scalar input, the array otherwise
     return float(arr) if arr.ndim == 0 else arr
 
 
@@ -44,7 +44,7 @@ def check_shape(f):
     arr = _finite("f", f)
     if np.any(arr <= 0.0) or np.any(arr > 1.0):
         raise ValueError(f"f (aspect ratio b/a) must be in (0, 1], got {f!r}")
-    return _scalar_or_array(arr, f)
+    return _scalar_or_array(arr)
 
 
 def check_alpha(alpha_deg):
@@ -52,7 +52,7 @@ def check_alpha(alpha_deg):
     arr = _finite("alpha_deg", alpha_deg)
     if np.any(np.abs(arr) > 90.0):
         raise ValueError(f"alpha_deg (inclination, degrees) must be in [-90, 90], got {alpha_deg!r}")
-    return _scalar_or_array(arr, alpha_deg)
+    return _scalar_or_array(arr)
 
 
 def check_positive(name: str, value, unit: str = ""):
@@ -61,7 +61,7 @@ def check_positive(name: str, value, unit: str = ""):
     if np.any(arr <= 0.0):
         u = f" {unit}" if unit else ""
         raise ValueError(f"{name} must be > 0{u} (range (0, inf)), got {value!r}")
-    return _scalar_or_array(arr, value)
+    return _scalar_or_array(arr)
 
 
 def check_range(name: str, value, lo: float, hi: float, *, lo_open=False, hi_open=False):
@@ -73,7 +73,7 @@ def check_range(name: str, value, lo: float, hi: float, *, lo_open=False, hi_ope
         left = "(" if lo_open else "["
         right = ")" if hi_open else "]"
         raise ValueError(f"{name} must be in {left}{lo:g}, {hi:g}{right}, got {value!r}")
-    return _scalar_or_array(arr, value)
+    return _scalar_or_array(arr)
 
 
 def check_densities(rho_s, rho_f):
