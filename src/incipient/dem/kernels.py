@@ -120,6 +120,15 @@ def broad_phase(q, dyn, a, walls_x, walls_nx, margin, flags, keys):
 
 
 @jit
+def _find(root, i):
+    # union-find root with path halving
+    while root[i] != i:
+        root[i] = root[root[i]]
+        i = root[i]
+    return i
+
+
+@jit
 def _candidates(q, v, dyn, a, walls_x, walls_nx, dt, flags, keys):
     """Candidate contacts of a step: the broad phase with a margin that covers the step's motion."""
     vmax = 0.0
@@ -187,6 +196,19 @@ def _dot6(gvec, off, dq, bi, bj):
 
 
 @jit
+def _inv3(m):
+    # in-place inverse of a 3x3 matrix by its adjugate (the diagonal blocks are far from singular)
+    a, b, c = m[0, 0], m[0, 1], m[0, 2]
+    d, e, f = m[1, 0], m[1, 1], m[1, 2]
+    g, h, k = m[2, 0], m[2, 1], m[2, 2]
+    A, B, C = e * k - f * h, -(d * k - f * g), d * h - e * g
+    det = a * A + b * B + c * C
+    m[0, 0], m[0, 1], m[0, 2] = A / det, -(b * k - c * h) / det, (b * f - c * e) / det
+    m[1, 0], m[1, 1], m[1, 2] = B / det, (a * k - c * g) / det, -(a * f - c * d) / det
+    m[2, 0], m[2, 1], m[2, 2] = C / det, -(a * h - b * g) / det, (a * e - b * d) / det
+
+
+@jit
 def _solve_dense(jac, rhs):
     # Gaussian elimination with partial pivoting, in place (deterministic)
     m = rhs.shape[0]
@@ -249,7 +271,8 @@ def _term(terms, nt, coef, bi, bj, u, w):
 
 
 @jit
-def _contact_forces(m, geo0, geo1, q0, q1, mass, inertia, didx, xi0, par, flags, fout, xi1, terms, nterm_out, dt):
+def _contact_forces(m, geo0, geo1, q0, q1, mass, inertia, didx, xi0, par, flags, fout, xi1, terms, nterm_out, dt,
+                    skip):
     """Energy-consistent contact forces over a step, and their Jacobian terms.
 
     Normal: the discrete gradient of the penalty energy ``V(g) = K_N <-g>^2 / 2``,
@@ -264,6 +287,8 @@ def _contact_forces(m, geo0, geo1, q0, q1, mass, inertia, didx, xi0, par, flags,
     gbar = np.empty(6)
     gt = np.empty(6)
     for c in range(m):
+        if skip[c]:  # both bodies in islands that have converged: nothing of it is needed now
+            continue
         xi1[c] = 0.0
         g0 = geo0[c, 0]
         g1 = geo1[c, 0]
@@ -465,7 +490,7 @@ def _solve_newton(terms, nt, didx, mdiag, rhs, jac):
                     for k in range(3):
                         blocks[d, r, k] += terms[t, 0] * terms[t, 3 + 3 * side + r] * terms[t, 9 + 3 * side + k]
     for d in range(nb):
-        blocks[d] = np.linalg.inv(blocks[d])
+        _inv3(blocks[d])
 
     x = np.zeros(ndof)
     r = rhs.copy()
@@ -571,35 +596,80 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
     converged = False
     kinks_body = np.zeros(n, dtype=np.int64)
     lam_body = np.ones(n)
+    # islands: dynamic bodies joined by candidate contacts; their step equations do not couple, so
+    # an island that has converged is frozen while the others iterate
+    root = np.arange(n)
+    for c in range(m):
+        bi, bj = int(geo0[c, 14]), int(geo0[c, 15])
+        if bi >= 0 and dyn[bi] and dyn[bj]:
+            ri, rj = _find(root, bi), _find(root, bj)
+            if ri != rj:
+                root[max(ri, rj)] = min(ri, rj)
+    for i in range(n):
+        root[i] = _find(root, i)
+    done = np.zeros(n, dtype=np.bool_)  # indexed by island root
+    for i in range(n):
+        if not dyn[i]:
+            done[i] = True
+    isl_w = np.zeros(n)
+    isl_r = np.zeros(n)
+    isl_d = np.zeros(n)
+    isl_k = np.zeros(n, dtype=np.bool_)
+    skip = np.zeros(m, dtype=np.bool_)
+    first = True
     for it in range(int(par[P_MAXIT])):
         counters[C_NEWTON] += 1
         for i in range(n):
-            if dyn[i]:
+            if dyn[i] and not done[root[i]]:
                 for k in range(3):
                     q1[i, k] = q[i, k] + dt * w[i, k]
-        _all_geometry(m, keys, q1, a, b, walls_x, walls_nx, psi_warm, geo1)
+        for c in range(m):
+            bi, bj = int(geo0[c, 14]), int(geo0[c, 15])
+            if first or not done[root[bj]] or (bi >= 0 and not done[root[bi]]):
+                _geometry(keys[c], q1, a, b, walls_x, walls_nx, psi_warm[c], geo1[c])
+        first = False
         for i in range(n):
             for k in range(3):
                 f[i, k] = fext[i, k]
         nterm[0] = 0
         if contacts_on:
-            _contact_forces(m, geo0, geo1, q, q1, mass, inertia, didx, xi0, par, flags, f, xi1, terms, nterm, dt)
-        wmax = 0.0
-        rmax = 0.0
+            for c in range(m):
+                bi, bj = int(geo0[c, 14]), int(geo0[c, 15])
+                skip[c] = done[root[bj]] and (bi < 0 or done[root[bi]])
+            _contact_forces(m, geo0, geo1, q, q1, mass, inertia, didx, xi0, par, flags, f, xi1, terms, nterm, dt,
+                            skip)
+        for i in range(n):
+            isl_w[i] = 0.0
+            isl_r[i] = 0.0
+            isl_d[i] = 0.0
+            isl_k[i] = False
         for i in range(n):
             if didx[i] >= 0:
                 d = 3 * didx[i]
                 for k in range(3):
                     rhs[d + k] = -(mdiag[d + k] * (w[i, k] - v[i, k]) - 0.5 * dt * f[i, k])
-                wmax = max(wmax, abs(w[i, 0]) + abs(w[i, 1]) + abs(w[i, 2]) * a[i])
+                r_i = root[i]
+                isl_w[r_i] = max(isl_w[r_i], abs(w[i, 0]) + abs(w[i, 1]) + abs(w[i, 2]) * a[i])
                 # the residual as a velocity (the step equations scaled by the mass)
-                rmax = max(rmax, (abs(rhs[d]) + abs(rhs[d + 1])) / mdiag[d] + abs(rhs[d + 2]) / mdiag[d + 2] * a[i])
-        if it > 0 and rmax <= tol * max(wmax, vscale):
-            converged = True  # the last update already satisfies the step equations
+                isl_r[r_i] = max(isl_r[r_i], (abs(rhs[d]) + abs(rhs[d + 1])) / mdiag[d]
+                                 + abs(rhs[d + 2]) / mdiag[d + 2] * a[i])
+        all_done = True
+        for i in range(n):
+            if root[i] == i and not done[i]:
+                if it > 0 and isl_r[i] <= tol * max(isl_w[i], vscale):
+                    done[i] = True  # its last update already satisfies its step equations
+                else:
+                    all_done = False
+        if all_done:
+            converged = True
             break
+        for i in range(n):
+            if didx[i] >= 0 and done[root[i]]:
+                d = 3 * didx[i]
+                for k in range(3):
+                    rhs[d + k] = 0.0
         if not _solve_newton(terms, nterm[0], didx, mdiag, rhs, jac):
             break
-        lam = 1.0
         if contacts_on:
             # stop just past the first kink, so that the next Jacobian is the one of the far side;
             # each body has a budget of such stops, after which it takes full Newton steps
@@ -608,20 +678,30 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
                 if lam_body[i] < 1.0:
                     if kinks_body[i] < 24:
                         kinks_body[i] += 1
-                        lam = min(lam, lam_body[i])
+                        isl_k[root[i]] = True
                     else:
                         lam_body[i] = 1.0
-        dmax = 0.0
+        finite = True
         for i in range(n):
-            if didx[i] >= 0:
+            if didx[i] >= 0 and not done[root[i]]:
                 d = 3 * didx[i]
                 li = min(1.0, 1.05 * lam_body[i])
                 for k in range(3):
                     w[i, k] += li * rhs[d + k]
-                dmax = max(dmax, abs(rhs[d]) + abs(rhs[d + 1]) + abs(rhs[d + 2]) * a[i])
-        if not math.isfinite(dmax):
+                step = abs(rhs[d]) + abs(rhs[d + 1]) + abs(rhs[d + 2]) * a[i]
+                if not math.isfinite(step):
+                    finite = False
+                isl_d[root[i]] = max(isl_d[root[i]], step)
+        if not finite:
             break
-        if lam == 1.0 and dmax <= tol * max(wmax, vscale):
+        all_done = True
+        for i in range(n):
+            if root[i] == i and not done[i]:
+                if not isl_k[i] and isl_d[i] <= tol * max(isl_w[i], vscale):
+                    done[i] = True
+                else:
+                    all_done = False
+        if all_done:
             converged = True
             break
     if converged and m > 0:
@@ -647,7 +727,8 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
         for i in range(n):
             for k in range(3):
                 f[i, k] = fext[i, k]
-        _contact_forces(m, geo0, geo1, q, q1, mass, inertia, didx, xi0, par, flags, f, xi1, terms, nterm, dt)
+        skip[:] = False
+        _contact_forces(m, geo0, geo1, q, q1, mass, inertia, didx, xi0, par, flags, f, xi1, terms, nterm, dt, skip)
     for i in range(n):
         if dyn[i]:
             for k in range(3):
