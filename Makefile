@@ -79,10 +79,10 @@ distclean: clean
 	rm -rf $(VENV)
 
 # Speed and work-precision measurements (full level, a few minutes); the book's accuracy chapter
-# reads them. `make book` makes a quick work-precision run only when none is there.
+# reads them. `make book` makes a quick work-precision run when none is there or the library changed.
 bench: $(STAMP)
 	$(PY) -m incipient.benchmarks --out $(GEN)/bench/benchmarks.json
 	$(PY) -m incipient.workprecision --level full --out $(GEN)/bench/workprecision.json --plots $(GEN)/bench
 
-$(GEN)/bench/workprecision.json: | $(STAMP)
+$(GEN)/bench/workprecision.json: $(SRC) | $(STAMP)
 	$(PY) -m incipient.workprecision --level quick --out $@

@@ -245,6 +245,10 @@ def measure(level: str = "quick") -> dict:
            "dem": dem_knobs(level), "integrators": implicit_vs_explicit(level), "stability": stability_map(level),
            "whole_dem": whole_job_dem(level)}
     out["seconds"] = time.perf_counter() - t0
+    from .provenance import git_revision, source_digest
+
+    out["git_revision"] = git_revision()
+    out["source_digest"] = source_digest()
     return out
 
 
