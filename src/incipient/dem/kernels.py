@@ -271,8 +271,7 @@ def _term(terms, nt, coef, bi, bj, u, w):
 
 
 @jit
-def _contact_forces(m, geo0, geo1, q0, q1, mass, inertia, didx, xi0, par, flags, fout, xi1, terms, nterm_out, dt,
-                    skip):
+def _contact_forces(cl, geo0, geo1, q0, q1, mass, inertia, didx, xi0, par, flags, fout, xi1, terms, nterm_out, dt):
     """Energy-consistent contact forces over a step, and their Jacobian terms.
 
     Normal: the discrete gradient of the penalty energy ``V(g) = K_N <-g>^2 / 2``,
@@ -286,9 +285,7 @@ def _contact_forces(m, geo0, geo1, q0, q1, mass, inertia, didx, xi0, par, flags,
     nt = 0
     gbar = np.empty(6)
     gt = np.empty(6)
-    for c in range(m):
-        if skip[c]:  # both bodies in islands that have converged: nothing of it is needed now
-            continue
+    for c in cl:  # the contacts of the islands still iterating
         xi1[c] = 0.0
         g0 = geo0[c, 0]
         g1 = geo1[c, 0]
@@ -372,19 +369,17 @@ def _contact_forces(m, geo0, geo1, q0, q1, mass, inertia, didx, xi0, par, flags,
 
 
 @jit
-def _first_kink(m, geo0, geo1, q0, q1, delta, didx, xi0, par, flags, dt, lam_body):
+def _first_kink(cl, geo0, geo1, q0, q1, delta, didx, xi0, par, flags, dt, lam_body):
     """Per body, the fraction in (0, 1] of its Newton step up to the first kink of its contact forces.
 
     The forces are smooth except where an end gap changes sign or a spring reaches its Coulomb cap.
     A body's Newton step that would cross such a kink stops on it (the next step starts on the other
     side with the right Jacobian): this removes the cycling of plain Newton on these piecewise-smooth
     equations. Per body, so that the kinks of many independent contacts do not slow each other down.
-    Returns the smallest fraction.
+    The caller resets ``lam_body`` of the bodies concerned to 1.
     """
     kn, kt = par[P_KN], par[P_KT]
-    for i in range(lam_body.shape[0]):
-        lam_body[i] = 1.0
-    for c in range(m):
+    for c in cl:
         bi = int(geo1[c, 14])
         bj = int(geo1[c, 15])
         dg = 0.0
@@ -423,10 +418,6 @@ def _first_kink(m, geo0, geo1, q0, q1, delta, didx, xi0, par, flags, dt, lam_bod
         if bi >= 0:
             lam_body[bi] = min(lam_body[bi], lam)
         lam_body[bj] = min(lam_body[bj], lam)
-    lmin = 1.0
-    for i in range(lam_body.shape[0]):
-        lmin = min(lmin, lam_body[i])
-    return lmin
 
 
 @jit
@@ -555,10 +546,6 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
     Newton tolerance. Returns True on convergence; the state changes only then.
     """
     n = q.shape[0]
-    ndof = 0
-    for i in range(n):
-        if didx[i] >= 0:
-            ndof += 3
     fext = np.zeros((n, 3))
     external_forces(q, dyn, a, b, mass, vol, deq, axial, broad, loaded, par, gx, gw, u_star, load_k, flags,
                     counters, fext)
@@ -577,20 +564,12 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
     psi_warm = np.empty(m)
     for c in range(m):
         psi_warm[c] = geo0[c, 13]
-    mdiag = np.empty(ndof)
-    for i in range(n):
-        if didx[i] >= 0:
-            mdiag[3 * didx[i]] = mass[i]
-            mdiag[3 * didx[i] + 1] = mass[i]
-            mdiag[3 * didx[i] + 2] = inertia[i]
     w = np.zeros_like(v)  # quasi-static start: resting contacts ring at the step rate, w stays small
     q1 = q.copy()
     xi1 = np.zeros(m)
     terms = np.zeros((3 * m + 1, 15))
     nterm = np.zeros(1, dtype=np.int64)
     f = np.zeros((n, 3))
-    rhs = np.empty(ndof)
-    jac = np.empty((ndof, ndof)) if ndof <= 90 else np.empty((1, 1))
     tol = par[P_NEWTON_TOL]
     vscale = par[P_G] * dt
     converged = False
@@ -615,66 +594,99 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
     isl_r = np.zeros(n)
     isl_d = np.zeros(n)
     isl_k = np.zeros(n, dtype=np.bool_)
-    skip = np.zeros(m, dtype=np.bool_)
-    first = True
+    # the bodies and contacts still iterating, compacted as islands converge, so that the last
+    # iterations of a few slow islands cost in proportion to them, not to the scene
+    live = np.empty(n, dtype=np.int64)
+    nl = 0
+    for i in range(n):
+        if dyn[i]:
+            live[nl] = i
+            nl += 1
+    livec = np.arange(m)
+    nlc = m
+    didx_l = np.full(n, -1, dtype=np.int64)
     for it in range(int(par[P_MAXIT])):
         counters[C_NEWTON] += 1
-        for i in range(n):
-            if dyn[i] and not done[root[i]]:
-                for k in range(3):
-                    q1[i, k] = q[i, k] + dt * w[i, k]
-        for c in range(m):
+        # compact the live lists
+        k2 = 0
+        for li in range(nl):
+            i = live[li]
+            if not done[root[i]]:
+                live[k2] = i
+                k2 += 1
+            else:
+                didx_l[i] = -1
+        nl = k2
+        for li in range(nl):
+            didx_l[live[li]] = li
+        k2 = 0
+        for ci in range(nlc):
+            c = livec[ci]
             bi, bj = int(geo0[c, 14]), int(geo0[c, 15])
-            if first or not done[root[bj]] or (bi >= 0 and not done[root[bi]]):
-                _geometry(keys[c], q1, a, b, walls_x, walls_nx, psi_warm[c], geo1[c])
-        first = False
-        for i in range(n):
+            if not (done[root[bj]] and (bi < 0 or done[root[bi]])):
+                livec[k2] = c
+                k2 += 1
+        nlc = k2
+        cl = livec[:nlc]
+        for li in range(nl):
+            i = live[li]
             for k in range(3):
+                q1[i, k] = q[i, k] + dt * w[i, k]
                 f[i, k] = fext[i, k]
+        for c in cl:
+            _geometry(keys[c], q1, a, b, walls_x, walls_nx, psi_warm[c], geo1[c])
         nterm[0] = 0
         if contacts_on:
-            for c in range(m):
-                bi, bj = int(geo0[c, 14]), int(geo0[c, 15])
-                skip[c] = done[root[bj]] and (bi < 0 or done[root[bi]])
-            _contact_forces(m, geo0, geo1, q, q1, mass, inertia, didx, xi0, par, flags, f, xi1, terms, nterm, dt,
-                            skip)
-        for i in range(n):
-            isl_w[i] = 0.0
-            isl_r[i] = 0.0
-            isl_d[i] = 0.0
-            isl_k[i] = False
-        for i in range(n):
-            if didx[i] >= 0:
-                d = 3 * didx[i]
-                for k in range(3):
-                    rhs[d + k] = -(mdiag[d + k] * (w[i, k] - v[i, k]) - 0.5 * dt * f[i, k])
-                r_i = root[i]
-                isl_w[r_i] = max(isl_w[r_i], abs(w[i, 0]) + abs(w[i, 1]) + abs(w[i, 2]) * a[i])
-                # the residual as a velocity (the step equations scaled by the mass)
-                isl_r[r_i] = max(isl_r[r_i], (abs(rhs[d]) + abs(rhs[d + 1])) / mdiag[d]
-                                 + abs(rhs[d + 2]) / mdiag[d + 2] * a[i])
+            _contact_forces(cl, geo0, geo1, q, q1, mass, inertia, didx_l, xi0, par, flags, f, xi1, terms, nterm, dt)
+        ndl = 3 * nl
+        rhs_l = np.empty(ndl)
+        mdiag_l = np.empty(ndl)
+        for li in range(nl):
+            r_i = root[live[li]]
+            isl_w[r_i] = 0.0
+            isl_r[r_i] = 0.0
+            isl_d[r_i] = 0.0
+            isl_k[r_i] = False
+        for li in range(nl):
+            i = live[li]
+            d = 3 * li
+            mdiag_l[d] = mass[i]
+            mdiag_l[d + 1] = mass[i]
+            mdiag_l[d + 2] = inertia[i]
+            for k in range(3):
+                rhs_l[d + k] = -(mdiag_l[d + k] * (w[i, k] - v[i, k]) - 0.5 * dt * f[i, k])
+            r_i = root[i]
+            isl_w[r_i] = max(isl_w[r_i], abs(w[i, 0]) + abs(w[i, 1]) + abs(w[i, 2]) * a[i])
+            # the residual as a velocity (the step equations scaled by the mass)
+            isl_r[r_i] = max(isl_r[r_i], (abs(rhs_l[d]) + abs(rhs_l[d + 1])) / mdiag_l[d]
+                             + abs(rhs_l[d + 2]) / mdiag_l[d + 2] * a[i])
         all_done = True
-        for i in range(n):
-            if root[i] == i and not done[i]:
-                if it > 0 and isl_r[i] <= tol * max(isl_w[i], vscale):
-                    done[i] = True  # its last update already satisfies its step equations
+        for li in range(nl):
+            i = live[li]
+            r_i = root[i]
+            if r_i == i and not done[r_i]:
+                if it > 0 and isl_r[r_i] <= tol * max(isl_w[r_i], vscale):
+                    done[r_i] = True  # its last update already satisfies its step equations
                 else:
                     all_done = False
         if all_done:
             converged = True
             break
-        for i in range(n):
-            if didx[i] >= 0 and done[root[i]]:
-                d = 3 * didx[i]
+        for li in range(nl):
+            if done[root[live[li]]]:
                 for k in range(3):
-                    rhs[d + k] = 0.0
-        if not _solve_newton(terms, nterm[0], didx, mdiag, rhs, jac):
+                    rhs_l[3 * li + k] = 0.0
+        jac_l = np.empty((ndl, ndl)) if ndl <= 90 else np.empty((1, 1))
+        if not _solve_newton(terms, nterm[0], didx_l, mdiag_l, rhs_l, jac_l):
             break
         if contacts_on:
             # stop just past the first kink, so that the next Jacobian is the one of the far side;
             # each body has a budget of such stops, after which it takes full Newton steps
-            _first_kink(m, geo0, geo1, q, q1, rhs, didx, xi0, par, flags, dt, lam_body)
-            for i in range(n):
+            for li in range(nl):
+                lam_body[live[li]] = 1.0
+            _first_kink(cl, geo0, geo1, q, q1, rhs_l, didx_l, xi0, par, flags, dt, lam_body)
+            for li in range(nl):
+                i = live[li]
                 if lam_body[i] < 1.0:
                     if kinks_body[i] < 24:
                         kinks_body[i] += 1
@@ -682,23 +694,27 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
                     else:
                         lam_body[i] = 1.0
         finite = True
-        for i in range(n):
-            if didx[i] >= 0 and not done[root[i]]:
-                d = 3 * didx[i]
-                li = min(1.0, 1.05 * lam_body[i])
-                for k in range(3):
-                    w[i, k] += li * rhs[d + k]
-                step = abs(rhs[d]) + abs(rhs[d + 1]) + abs(rhs[d + 2]) * a[i]
-                if not math.isfinite(step):
-                    finite = False
-                isl_d[root[i]] = max(isl_d[root[i]], step)
+        for li in range(nl):
+            i = live[li]
+            if done[root[i]]:
+                continue
+            d = 3 * li
+            lb = min(1.0, 1.05 * lam_body[i])
+            for k in range(3):
+                w[i, k] += lb * rhs_l[d + k]
+            step = abs(rhs_l[d]) + abs(rhs_l[d + 1]) + abs(rhs_l[d + 2]) * a[i]
+            if not math.isfinite(step):
+                finite = False
+            isl_d[root[i]] = max(isl_d[root[i]], step)
         if not finite:
             break
         all_done = True
-        for i in range(n):
-            if root[i] == i and not done[i]:
-                if not isl_k[i] and isl_d[i] <= tol * max(isl_w[i], vscale):
-                    done[i] = True
+        for li in range(nl):
+            i = live[li]
+            r_i = root[i]
+            if r_i == i and not done[r_i]:
+                if not isl_k[r_i] and isl_d[r_i] <= tol * max(isl_w[r_i], vscale):
+                    done[r_i] = True
                 else:
                     all_done = False
         if all_done:
@@ -727,8 +743,8 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
         for i in range(n):
             for k in range(3):
                 f[i, k] = fext[i, k]
-        skip[:] = False
-        _contact_forces(m, geo0, geo1, q, q1, mass, inertia, didx, xi0, par, flags, f, xi1, terms, nterm, dt, skip)
+        _contact_forces(np.arange(m), geo0, geo1, q, q1, mass, inertia, didx, xi0, par, flags, f, xi1, terms,
+                        nterm, dt)
     for i in range(n):
         if dyn[i]:
             for k in range(3):
