@@ -605,6 +605,9 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
     livec = np.arange(m)
     nlc = m
     didx_l = np.full(n, -1, dtype=np.int64)
+    rhs_all = np.empty(3 * nl)
+    mdiag_all = np.empty(3 * nl)
+    jac_all = np.empty((3 * nl, 3 * nl)) if 3 * nl <= 90 else np.empty((1, 1))
     for it in range(int(par[P_MAXIT])):
         counters[C_NEWTON] += 1
         # compact the live lists
@@ -639,8 +642,8 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
         if contacts_on:
             _contact_forces(cl, geo0, geo1, q, q1, mass, inertia, didx_l, xi0, par, flags, f, xi1, terms, nterm, dt)
         ndl = 3 * nl
-        rhs_l = np.empty(ndl)
-        mdiag_l = np.empty(ndl)
+        rhs_l = rhs_all[:ndl]
+        mdiag_l = mdiag_all[:ndl]
         for li in range(nl):
             r_i = root[live[li]]
             isl_w[r_i] = 0.0
@@ -676,7 +679,7 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
             if done[root[live[li]]]:
                 for k in range(3):
                     rhs_l[3 * li + k] = 0.0
-        jac_l = np.empty((ndl, ndl)) if ndl <= 90 else np.empty((1, 1))
+        jac_l = jac_all[:ndl, :ndl] if ndl <= 90 else jac_all
         if not _solve_newton(terms, nterm[0], didx_l, mdiag_l, rhs_l, jac_l):
             break
         if contacts_on:
@@ -743,8 +746,9 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
         for i in range(n):
             for k in range(3):
                 f[i, k] = fext[i, k]
-        _contact_forces(np.arange(m), geo0, geo1, q, q1, mass, inertia, didx, xi0, par, flags, f, xi1, terms,
-                        nterm, dt)
+        for c in range(m):
+            livec[c] = c
+        _contact_forces(livec, geo0, geo1, q, q1, mass, inertia, didx, xi0, par, flags, f, xi1, terms, nterm, dt)
     for i in range(n):
         if dyn[i]:
             for k in range(3):
