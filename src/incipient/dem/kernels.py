@@ -607,7 +607,7 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
     didx_l = np.full(n, -1, dtype=np.int64)
     rhs_all = np.empty(3 * nl)
     mdiag_all = np.empty(3 * nl)
-    jac_all = np.empty((3 * nl, 3 * nl)) if 3 * nl <= 90 else np.empty((1, 1))
+    jac_all = np.empty((min(3 * nl, 90), min(3 * nl, 90)))  # the dense path, once few bodies are left
     for it in range(int(par[P_MAXIT])):
         counters[C_NEWTON] += 1
         # compact the live lists
