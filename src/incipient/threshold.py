@@ -76,6 +76,7 @@ def solve_mean_velocity(k, a, params: Parameters, nu):
     s_ep = equivalent_projected_area(a, params.f)
     A, B, C = drag_terms(params.f, params.alpha_deg)
     scale = 1.0 + k * lift_ratio(params.alpha_deg)
+    # the three powers of w in drag_times_v2 (hydrodynamics), times (1 + K s)
     c2 = scale * A * nu / d
     c3 = scale * B * np.sqrt(nu / d)
     c4 = scale * C

@@ -184,18 +184,6 @@ def _geometry(key, q, a, b, walls_x, walls_nx, psi0, out):
 
 
 @jit
-def _dot6(gvec, off, dq, bi, bj):
-    # gradient (6 entries from `off`) dotted with the displacement of bodies bi, bj (bi < 0: wall)
-    s = 0.0
-    if bi >= 0:
-        for k in range(3):
-            s += gvec[off + k] * dq[bi, k]
-    for k in range(3):
-        s += gvec[off + 3 + k] * dq[bj, k]
-    return s
-
-
-@jit
 def _inv3(m):
     # in-place inverse of a 3x3 matrix by its adjugate (the diagonal blocks are far from singular)
     a, b, c = m[0, 0], m[0, 1], m[0, 2]
