@@ -135,10 +135,10 @@ def test_contact_history_resets_when_contact_opens():
         sc.step(st)
         # a candidate that is not touching carries no spring
         from incipient.dem.kernels import _geometry
-        geo = np.empty(16)
+        geo = np.empty((1, 16))
         for k in range(st.n_contacts[0]):
-            _geometry(st.keys[k], st.q, sc.a, sc.b, sc.walls_x, sc.walls_nx, st.psi[k], geo)
-            if geo[0] >= 0:
+            _geometry(st.keys[k], st.q, sc.a, sc.b, sc.walls_x, sc.walls_nx, st.psi[k], geo, 0)
+            if geo[0, 0] >= 0:
                 seen_open = True
                 assert st.xi[k] == 0.0
     assert seen_open

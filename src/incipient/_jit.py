@@ -2,12 +2,27 @@
 
 from numba import njit, vectorize
 
-__all__ = ["jit", "ufunc"]
+__all__ = ["jit", "jit_alloc", "jit_noalloc", "ufunc"]
 
 
 def jit(fn):
     """``numba.njit(cache=True)``: scalar and array kernels used by the analytic model and the DEM."""
     return njit(cache=True, fastmath=False)(fn)
+
+
+def jit_alloc(fn):
+    """:func:`jit` for kernels that allocate arrays, also when called from a :func:`jit_noalloc` one."""
+    return njit(cache=True, fastmath=False, _nrt=True)(fn)
+
+
+def jit_noalloc(fn):
+    """:func:`jit` without numba's runtime (``_nrt=False``), and so are the kernels it calls.
+
+    For the DEM step: numba counts references to every array argument and view atomically, and in
+    the step's loops these counts took half of the time. A function compiled this way may not
+    allocate; its scratch arrays come from its caller. Callees that allocate must be :func:`jit_alloc`.
+    """
+    return njit(cache=True, fastmath=False, _nrt=False)(fn)
 
 
 def ufunc(signature):

@@ -6,7 +6,7 @@ import math
 
 from ._jit import jit
 
-__all__ = ["support_point"]
+__all__ = ["support_point", "support_point_cs"]
 
 
 @jit
@@ -22,10 +22,22 @@ def support_point(psi, a, b, theta):
     -------
     (x, y, rho) : floats
     """
-    s = psi - theta
-    cs, ss = math.cos(s), math.sin(s)
+    return support_point_cs(math.cos(psi), math.sin(psi), a, b, math.cos(theta), math.sin(theta))
+
+
+@jit
+def support_point_cs(cp, sp, a, b, ct, st):
+    """:func:`support_point` from the cosines and sines of ``psi`` and ``theta``.
+
+    The DEM's contact search calls this in its Newton loop: the body's ``theta`` is fixed there, and
+    ``cos(psi - theta)`` follows from the angle-difference formulas, so that an iteration costs one
+    ``cos``/``sin`` pair instead of four.
+    """
+    if a == b:  # circle: the point is on the normal, the radius of curvature is a
+        return a * cp, a * sp, a
+    cs = cp * ct + sp * st
+    ss = sp * ct - cp * st
     q = (a * cs) ** 2 + (b * ss) ** 2
     rq = math.sqrt(q)
     px, py = a * a * cs / rq, b * b * ss / rq
-    ct, st = math.cos(theta), math.sin(theta)
     return ct * px - st * py, st * px + ct * py, (a * b) ** 2 / (q * rq)

@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 
 from .._jit import jit
-from ..ellipse import support_point
+from ..ellipse import support_point, support_point_cs
 
 __all__ = ["pair_geometry", "wall_geometry"]
 
@@ -43,20 +43,21 @@ def pair_geometry(xi, yi, ti, ai, bi, xj, yj, tj, aj, bj, psi0):
     psi = psi0
     if not math.isfinite(psi):
         psi = math.atan2(dy, dx)
+    ci, si, cj, sj = math.cos(ti), math.sin(ti), math.cos(tj), math.sin(tj)
     scale = max(ai, aj)
     ok = False
-    g = 0.0
+    fresh = False  # whether the support points below are those of the current psi
     for _ in range(60):
         c, s = math.cos(psi), math.sin(psi)
-        sx_i, sy_i, rho_i = support_point(psi, ai, bi, ti)
-        sx_j, sy_j, rho_j = support_point(psi + math.pi, aj, bj, tj)
-        hx, hy = sx_i - sx_j, sy_i - sy_j
-        ex, ey = dx - hx, dy - hy
+        sx_i, sy_i, rho_i = support_point_cs(c, s, ai, bi, ci, si)
+        sx_j, sy_j, rho_j = support_point_cs(-c, -s, aj, bj, cj, sj)  # normal psi + pi
+        ex, ey = dx - sx_i + sx_j, dy - sy_i + sy_j
         f = -ex * s + ey * c
         g = ex * c + ey * s
         den = rho_i + rho_j + g
         if abs(f) <= 1e-15 * scale:
             ok = True
+            fresh = True
             break
         if den > 0.0:
             step = f / den
@@ -70,10 +71,11 @@ def pair_geometry(xi, yi, ti, ai, bi, xj, yj, tj, aj, bj, psi0):
         if abs(step) <= 1e-15:
             ok = True
             break
-    c, s = math.cos(psi), math.sin(psi)
-    sx_i, sy_i, _ = support_point(psi, ai, bi, ti)
-    sx_j, sy_j, _ = support_point(psi + math.pi, aj, bj, tj)
-    g = (dx - sx_i + sx_j) * c + (dy - sy_i + sy_j) * s
+    if not fresh:
+        c, s = math.cos(psi), math.sin(psi)
+        sx_i, sy_i, _ = support_point_cs(c, s, ai, bi, ci, si)
+        sx_j, sy_j, _ = support_point_cs(-c, -s, aj, bj, cj, sj)
+        g = (dx - sx_i + sx_j) * c + (dy - sy_i + sy_j) * s
     return g, c, s, xi + sx_i, yi + sy_i, xj + sx_j, yj + sy_j, psi, ok
 
 

@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from .._jit import jit
+from .._jit import jit, jit_alloc, jit_noalloc
 from ..flow import _laminar_height, _turbulent_factor
 from ..hydrodynamics import drag_lift_kernel
 from .contact import pair_geometry, wall_geometry
@@ -80,18 +80,26 @@ def external_forces(q, dyn, a, b, mass, vol, deq, axial, broad, loaded, par, gx,
 
 
 @jit
-def broad_phase(q, dyn, a, walls_x, walls_nx, margin, flags, keys):
+def broad_phase(q, dyn, a, walls_x, walls_nx, margin, flags, keys, lo, order):
     """Candidate pairs by sweep-and-prune along x on bounding circles (radius a). Sorted pair keys.
 
     A key is ``i * (n + nw) + j`` with ``i < j``; ``j >= n`` is wall ``j - n``. Static pairs are skipped.
-    Returns the number of keys written.
+    ``lo`` is scratch of length n; ``order`` is a permutation of the bodies kept between calls (the
+    sweep order of the previous step, see :func:`workspace`): bodies move little in a step, so an
+    insertion sort of the previous order costs about n. The set of pairs found does not depend on the
+    order, only the work does. Returns the number of keys written.
     """
     n = q.shape[0]
     nw = walls_x.shape[0]
-    lo = np.empty(n)
     for i in range(n):
         lo[i] = q[i, 0] - a[i]
-    order = np.argsort(lo)
+    for oi in range(1, n):
+        i = order[oi]
+        k = oi - 1
+        while k >= 0 and lo[order[k]] > lo[i]:
+            order[k + 1] = order[k]
+            k -= 1
+        order[k + 1] = i
     m = 0
     for oi in range(n):
         i = order[oi]
@@ -115,8 +123,36 @@ def broad_phase(q, dyn, a, walls_x, walls_nx, margin, flags, keys):
                 if (q[i, 0] - walls_x[w]) * walls_nx[w] < a[i] + margin and m < keys.shape[0]:
                     keys[m] = i * (n + nw) + n + w
                     m += 1
-    keys[:m].sort()
+    _heapsort(keys, m)
     return m
+
+
+@jit
+def _heapsort(x, m):
+    # in-place heapsort of x[:m] (the step kernels run without numba's allocator, see _jit.jit_noalloc)
+    for start in range(m // 2 - 1, -1, -1):
+        _sift(x, start, m)
+    for end in range(m - 1, 0, -1):
+        tmp = x[0]
+        x[0] = x[end]
+        x[end] = tmp
+        _sift(x, 0, end)
+
+
+@jit
+def _sift(x, root, end):
+    while True:
+        child = 2 * root + 1
+        if child >= end:
+            return
+        if child + 1 < end and x[child + 1] > x[child]:
+            child += 1
+        if x[root] >= x[child]:
+            return
+        tmp = x[root]
+        x[root] = x[child]
+        x[child] = tmp
+        root = child
 
 
 @jit
@@ -129,7 +165,7 @@ def _find(root, i):
 
 
 @jit
-def _candidates(q, v, dyn, a, walls_x, walls_nx, dt, flags, keys):
+def _candidates(q, v, dyn, a, walls_x, walls_nx, dt, flags, keys, lo, order):
     """Candidate contacts of a step: the broad phase with a margin that covers the step's motion."""
     vmax = 0.0
     amin = 1e300
@@ -137,15 +173,17 @@ def _candidates(q, v, dyn, a, walls_x, walls_nx, dt, flags, keys):
         amin = min(amin, a[i])
         if dyn[i]:
             vmax = max(vmax, abs(v[i, 0]) + abs(v[i, 1]) + abs(v[i, 2]) * a[i])
-    return broad_phase(q, dyn, a, walls_x, walls_nx, 2.0 * dt * vmax + 0.25 * amin, flags, keys)
+    return broad_phase(q, dyn, a, walls_x, walls_nx, 2.0 * dt * vmax + 0.25 * amin, flags, keys, lo, order)
 
 
 @jit
-def _geometry(key, q, a, b, walls_x, walls_nx, psi0, out):
+def _geometry(key, q, a, b, walls_x, walls_nx, psi0, out, row):
     """Gap and generalized gradients of one candidate contact at positions q.
 
-    ``out`` receives ``[g, gi0..gi2, gj0..gj2, ti0..ti2, tj0..tj2, psi, i, j]`` (gradients of the
-    normal gap and of the tangential displacement with respect to (x, y, theta) of i and of j).
+    Row ``row`` of ``out`` receives ``[g, gi0..gi2, gj0..gj2, ti0..ti2, tj0..tj2, psi, i, j]``
+    (gradients of the normal gap and of the tangential displacement with respect to (x, y, theta) of
+    i and of j). Rows and indices rather than array views: in a loop, every view costs an atomic
+    reference count, which made up a third of the step's time.
     """
     n = q.shape[0]
     nw = walls_x.shape[0]
@@ -156,30 +194,30 @@ def _geometry(key, q, a, b, walls_x, walls_nx, psi0, out):
         g, nx, ny, px, py = wall_geometry(q[i, 0], q[i, 1], q[i, 2], a[i], b[i], walls_x[w], walls_nx[w])
         tx, ty = -ny, nx
         rx, ry = px - q[i, 0], py - q[i, 1]
-        out[0] = g
+        out[row, 0] = g
         for k in range(1, 7):
-            out[k] = 0.0
-        out[4], out[5], out[6] = nx, ny, rx * ny - ry * nx
+            out[row, k] = 0.0
+        out[row, 4], out[row, 5], out[row, 6] = nx, ny, rx * ny - ry * nx
         for k in range(7, 10):
-            out[k] = 0.0
-        out[10], out[11], out[12] = tx, ty, rx * ty - ry * tx
-        out[13] = 0.0
-        out[14] = -1.0
-        out[15] = i
+            out[row, k] = 0.0
+        out[row, 10], out[row, 11], out[row, 12] = tx, ty, rx * ty - ry * tx
+        out[row, 13] = 0.0
+        out[row, 14] = -1.0
+        out[row, 15] = i
         return True
     g, nx, ny, xx, xy, yx, yy, psi, ok = pair_geometry(q[i, 0], q[i, 1], q[i, 2], a[i], b[i],
                                                        q[j, 0], q[j, 1], q[j, 2], a[j], b[j], psi0)
     tx, ty = -ny, nx
     rix, riy = xx - q[i, 0], xy - q[i, 1]
     rjx, rjy = yx - q[j, 0], yy - q[j, 1]
-    out[0] = g
-    out[1], out[2], out[3] = -nx, -ny, -(rix * ny - riy * nx)
-    out[4], out[5], out[6] = nx, ny, rjx * ny - rjy * nx
-    out[7], out[8], out[9] = -tx, -ty, -(rix * ty - riy * tx)
-    out[10], out[11], out[12] = tx, ty, rjx * ty - rjy * tx
-    out[13] = psi
-    out[14] = i
-    out[15] = j
+    out[row, 0] = g
+    out[row, 1], out[row, 2], out[row, 3] = -nx, -ny, -(rix * ny - riy * nx)
+    out[row, 4], out[row, 5], out[row, 6] = nx, ny, rjx * ny - rjy * nx
+    out[row, 7], out[row, 8], out[row, 9] = -tx, -ty, -(rix * ty - riy * tx)
+    out[row, 10], out[row, 11], out[row, 12] = tx, ty, rjx * ty - rjy * tx
+    out[row, 13] = psi
+    out[row, 14] = i
+    out[row, 15] = j
     return ok
 
 
@@ -247,19 +285,20 @@ def _merge_history(keys, m, keys_prev, xi_prev, psi_prev, nprev, xi0, psi0):
 
 
 @jit
-def _term(terms, nt, coef, bi, bj, u, w):
-    # one rank-one Jacobian term coef * u w^T over the dofs of bodies bi (< 0: a wall) and bj
+def _term(terms, nt, coef, bi, bj, u, ur, uo, w, wr, wo):
+    # one rank-one Jacobian term coef u w^T over the dofs of bodies bi (< 0: a wall) and bj, with
+    # u = u[ur, uo:uo + 6] and w = w[wr, wo:wo + 6]
     terms[nt, 0] = coef
     terms[nt, 1] = bi
     terms[nt, 2] = bj
     for k in range(6):
-        terms[nt, 3 + k] = u[k]
-        terms[nt, 9 + k] = w[k]
+        terms[nt, 3 + k] = u[ur, uo + k]
+        terms[nt, 9 + k] = w[wr, wo + k]
     return nt + 1
 
 
 @jit
-def _contact_forces(cl, geo0, geo1, q0, q1, mass, inertia, didx, xi0, par, flags, fout, xi1, terms, nterm_out, dt):
+def _contact_forces(cl, ncl, geo0, geo1, q0, q1, mass, inertia, didx, xi0, par, flags, fout, xi1, terms, dt, gv):
     """Energy-consistent contact forces over a step, and their Jacobian terms.
 
     Normal: the discrete gradient of the penalty energy ``V(g) = K_N <-g>^2 / 2``,
@@ -267,13 +306,14 @@ def _contact_forces(cl, geo0, geo1, q0, q1, mass, inertia, didx, xi0, par, flags
     the step is exactly ``V(g0) - V(g1)``: continuous in the end gap ``g1`` (V is C^1), so the step
     equations have a solution even when a contact closes or opens inside the step.
     Tangential: the spring ``K_T xi`` capped at the Coulomb force ``mu K_N <-g1>`` (return mapping),
-    applied at its mean over the step.
+    applied at its mean over the step. Adds the forces to ``fout``, writes the Jacobian terms and
+    returns their number. ``cl[:ncl]`` are the contacts to treat; ``gv[2, 6]`` is scratch for the mean
+    normal and tangential gradients.
     """
     kn, kt = par[P_KN], par[P_KT]
     nt = 0
-    gbar = np.empty(6)
-    gt = np.empty(6)
-    for c in cl:  # the contacts of the islands still iterating
+    for ci in range(ncl):  # the contacts of the islands still iterating
+        c = cl[ci]
         xi1[c] = 0.0
         g0 = geo0[c, 0]
         g1 = geo1[c, 0]
@@ -292,7 +332,7 @@ def _contact_forces(cl, geo0, geo1, q0, q1, mass, inertia, didx, xi0, par, flags
             nbar = -0.5 * kn * g1 * g1 / (g1 - g0)
             dn = -0.5 * kn * g1 * (g1 - 2.0 * g0) / (g1 - g0) ** 2
         for k in range(6):
-            gbar[k] = 0.5 * (geo0[c, 1 + k] + geo1[c, 1 + k])
+            gv[0, k] = 0.5 * (geo0[c, 1 + k] + geo1[c, 1 + k])
         dqg = 0.0
         wdq = 0.0
         for k in range(3):
@@ -300,35 +340,35 @@ def _contact_forces(cl, geo0, geo1, q0, q1, mass, inertia, didx, xi0, par, flags
             mk_j = mass[bj] if k < 2 else inertia[bj]
             dqi = q1[bi, k] - q0[bi, k] if not is_wall else 0.0
             dqj = q1[bj, k] - q0[bj, k]
-            dqg += gbar[k] * dqi + gbar[3 + k] * dqj
+            dqg += gv[0, k] * dqi + gv[0, 3 + k] * dqj
             wdq += mk_i * dqi * dqi + mk_j * dqj * dqj
         defect = (g1 - g0) - dqg
         if wdq > 0.0:
             for k in range(3):
                 if not is_wall:
-                    gbar[k] += defect * (mass[bi] if k < 2 else inertia[bi]) * (q1[bi, k] - q0[bi, k]) / wdq
-                gbar[3 + k] += defect * (mass[bj] if k < 2 else inertia[bj]) * (q1[bj, k] - q0[bj, k]) / wdq
+                    gv[0, k] += defect * (mass[bi] if k < 2 else inertia[bi]) * (q1[bi, k] - q0[bi, k]) / wdq
+                gv[0, 3 + k] += defect * (mass[bj] if k < 2 else inertia[bj]) * (q1[bj, k] - q0[bj, k]) / wdq
         for k in range(3):
             if not is_wall and didx[bi] >= 0:
-                fout[bi, k] += nbar * gbar[k]
+                fout[bi, k] += nbar * gv[0, k]
             if didx[bj] >= 0:
-                fout[bj, k] += nbar * gbar[3 + k]
-        nt = _term(terms, nt, -0.5 * dt * dt * dn, bi, bj, gbar, geo1[c, 1:7])
+                fout[bj, k] += nbar * gv[0, 3 + k]
+        nt = _term(terms, nt, -0.5 * dt * dt * dn, bi, bj, gv, 0, 0, geo1, c, 1)
         if flags & FRICTION:
             mu = par[P_MUW] if is_wall else par[P_MU]
             ds = 0.0
             for k in range(6):
-                gt[k] = 0.5 * (geo0[c, 7 + k] + geo1[c, 7 + k])
+                gv[1, k] = 0.5 * (geo0[c, 7 + k] + geo1[c, 7 + k])
             for k in range(3):
                 if not is_wall:
-                    ds += gt[k] * (q1[bi, k] - q0[bi, k])
-                ds += gt[3 + k] * (q1[bj, k] - q0[bj, k])
+                    ds += gv[1, k] * (q1[bi, k] - q0[bi, k])
+                ds += gv[1, 3 + k] * (q1[bj, k] - q0[bj, k])
             t0 = kt * xi0[c]
             t1 = t0 + kt * ds
             cap = mu * kn * max(-g1, 0.0)
             if abs(t1) <= cap:  # stick: the spring at its mean force over the step
                 tbar = 0.5 * (t0 + t1)
-                nt = _term(terms, nt, 0.25 * kt * dt * dt, bi, bj, gt, gt)
+                nt = _term(terms, nt, 0.25 * kt * dt * dt, bi, bj, gv, 1, 0, gv, 1, 0)
             else:
                 # slip (return mapping): elastic part at the spring's mean force, plastic slip at the
                 # capped force, so that friction never adds energy:
@@ -344,20 +384,20 @@ def _contact_forces(cl, geo0, geo1, q0, q1, mass, inertia, didx, xi0, par, flags
                     tbar = 0.5 * (t0 + t1)
                     d_ds = 0.0
                     d_t1 = 0.5
-                nt = _term(terms, nt, 0.5 * dt * dt * d_ds, bi, bj, gt, gt)
+                nt = _term(terms, nt, 0.5 * dt * dt * d_ds, bi, bj, gv, 1, 0, gv, 1, 0)
                 if g1 < 0.0:
-                    nt = _term(terms, nt, -0.5 * dt * dt * d_t1 * sgn * mu * kn, bi, bj, gt, geo1[c, 1:7])
+                    nt = _term(terms, nt, -0.5 * dt * dt * d_t1 * sgn * mu * kn, bi, bj, gv, 1, 0, geo1, c, 1)
             xi1[c] = t1 / kt if g1 < 0.0 else 0.0
             for k in range(3):
                 if not is_wall and didx[bi] >= 0:
-                    fout[bi, k] -= tbar * gt[k]
+                    fout[bi, k] -= tbar * gv[1, k]
                 if didx[bj] >= 0:
-                    fout[bj, k] -= tbar * gt[3 + k]
-    nterm_out[0] = nt
+                    fout[bj, k] -= tbar * gv[1, 3 + k]
+    return nt
 
 
 @jit
-def _first_kink(cl, geo0, geo1, q0, q1, delta, didx, xi0, par, flags, dt, lam_body):
+def _first_kink(cl, ncl, geo0, geo1, q0, q1, delta, didx, xi0, par, flags, dt, lam_body):
     """Per body, the fraction in (0, 1] of its Newton step up to the first kink of its contact forces.
 
     The forces are smooth except where an end gap changes sign or a spring reaches its Coulomb cap.
@@ -367,7 +407,8 @@ def _first_kink(cl, geo0, geo1, q0, q1, delta, didx, xi0, par, flags, dt, lam_bo
     The caller resets ``lam_body`` of the bodies concerned to 1.
     """
     kn, kt = par[P_KN], par[P_KT]
-    for c in cl:
+    for ci in range(ncl):
+        c = cl[ci]
         bi = int(geo1[c, 14])
         bj = int(geo1[c, 15])
         dg = 0.0
@@ -431,14 +472,42 @@ def _apply_terms(terms, nt, didx, x, y):
 
 
 @jit
-def _solve_newton(terms, nt, didx, mdiag, rhs, jac):
-    """Solve (M + sum of rank-one terms) x = rhs: dense for small systems (``jac`` is the work
-    matrix), BiCGSTAB otherwise."""
+def _dot(x, y, m):
+    # sequential dot product of the first m entries (fixed order: bit-reproducible)
+    t = 0.0
+    for k in range(m):
+        t += x[k] * y[k]
+    return t
+
+
+@jit
+def _block_apply(blocks, x, y, nb):
+    # y = blockdiag(blocks) x, one 3x3 block per body
+    for d in range(nb):
+        for r in range(3):
+            y[3 * d + r] = (blocks[d, r, 0] * x[3 * d] + blocks[d, r, 1] * x[3 * d + 1]
+                            + blocks[d, r, 2] * x[3 * d + 2])
+
+
+@jit
+def _operator(terms, nt, didx, mdiag, x, y, m):
+    # y = (M + sum of rank-one terms) x
+    for k in range(m):
+        y[k] = mdiag[k] * x[k]
+    _apply_terms(terms, nt, didx, x, y)
+
+
+@jit
+def _solve_newton(terms, nt, didx, mdiag, rhs, jac, blocks, kry):
+    """Solve (M + sum of rank-one terms) x = rhs in place of rhs: dense Gaussian elimination for small
+    systems (``jac`` is the work matrix), BiCGSTAB otherwise (``blocks[n, 3, 3]`` and ``kry[9, 3 n]``
+    are its scratch)."""
     ndof = rhs.shape[0]
     if ndof <= 90:
-        jac[:, :] = 0.0
-        for d in range(ndof):
-            jac[d, d] = mdiag[d]
+        for r in range(ndof):
+            for k in range(ndof):
+                jac[r, k] = 0.0
+            jac[r, r] = mdiag[r]
         for t in range(nt):
             c = terms[t, 0]
             for sr in range(2):
@@ -456,10 +525,10 @@ def _solve_newton(terms, nt, didx, mdiag, rhs, jac):
         return _solve_dense(jac, rhs)
     # BiCGSTAB, preconditioned by the inverse 3x3 diagonal blocks (one per body) of M + terms
     nb = ndof // 3
-    blocks = np.zeros((nb, 3, 3))
     for d in range(nb):
-        for k in range(3):
-            blocks[d, k, k] = mdiag[3 * d + k]
+        for r in range(3):
+            for k in range(3):
+                blocks[d, r, k] = mdiag[3 * d + k] if r == k else 0.0
     for t in range(nt):
         for side in range(2):
             b = int(terms[t, 1 + side])
@@ -470,102 +539,138 @@ def _solve_newton(terms, nt, didx, mdiag, rhs, jac):
                         blocks[d, r, k] += terms[t, 0] * terms[t, 3 + 3 * side + r] * terms[t, 9 + 3 * side + k]
     for d in range(nb):
         _inv3(blocks[d])
-
-    x = np.zeros(ndof)
-    r = rhs.copy()
-    rhat = r.copy()
+    x, r, rhat, vv, p, ph, sh, s, tt = kry[0], kry[1], kry[2], kry[3], kry[4], kry[5], kry[6], kry[7], kry[8]
+    for k in range(ndof):
+        x[k] = 0.0
+        r[k] = rhs[k]
+        rhat[k] = rhs[k]
+        vv[k] = 0.0
+        p[k] = 0.0
     rho = alpha = omega = 1.0
-    vv = np.zeros(ndof)
-    p = np.zeros(ndof)
-    ph = np.zeros(ndof)
-    sh = np.zeros(ndof)
-    bnorm = math.sqrt(np.sum(rhs * rhs))
+    bnorm = math.sqrt(_dot(rhs, rhs, ndof))
     if bnorm == 0.0:
-        rhs[:] = 0.0
         return True
+    rnorm = bnorm
     for _ in range(4 * ndof + 50):
-        rho_new = np.sum(rhat * r)
+        rho_new = _dot(rhat, r, ndof)
         if rho_new == 0.0:
             break
         beta = (rho_new / rho) * (alpha / omega)
         rho = rho_new
-        p = r + beta * (p - omega * vv)
-        for d in range(nb):
-            ph[3 * d:3 * d + 3] = blocks[d] @ p[3 * d:3 * d + 3]
-        vv = mdiag * ph
-        _apply_terms(terms, nt, didx, ph, vv)
-        alpha = rho / np.sum(rhat * vv)
-        s = r - alpha * vv
-        for d in range(nb):
-            sh[3 * d:3 * d + 3] = blocks[d] @ s[3 * d:3 * d + 3]
-        tt = mdiag * sh
-        _apply_terms(terms, nt, didx, sh, tt)
-        tts = np.sum(tt * tt)
-        omega = np.sum(tt * s) / tts if tts > 0.0 else 0.0
-        x += alpha * ph + omega * sh
-        r = s - omega * tt
-        if math.sqrt(np.sum(r * r)) <= 1e-13 * bnorm:
-            rhs[:] = x
-            return True
-        if omega == 0.0:
+        for k in range(ndof):
+            p[k] = r[k] + beta * (p[k] - omega * vv[k])
+        _block_apply(blocks, p, ph, nb)
+        _operator(terms, nt, didx, mdiag, ph, vv, ndof)
+        alpha = rho / _dot(rhat, vv, ndof)
+        for k in range(ndof):
+            s[k] = r[k] - alpha * vv[k]
+        _block_apply(blocks, s, sh, nb)
+        _operator(terms, nt, didx, mdiag, sh, tt, ndof)
+        tts = _dot(tt, tt, ndof)
+        omega = _dot(tt, s, ndof) / tts if tts > 0.0 else 0.0
+        for k in range(ndof):
+            x[k] += alpha * ph[k] + omega * sh[k]
+            r[k] = s[k] - omega * tt[k]
+        rnorm = math.sqrt(_dot(r, r, ndof))
+        if rnorm <= 1e-13 * bnorm or omega == 0.0:
             break
-    rhs[:] = x
-    return math.sqrt(np.sum(r * r)) <= 1e-9 * bnorm
+    for k in range(ndof):
+        rhs[k] = x[k]
+    return rnorm <= 1e-9 * bnorm
 
 
 @jit
 def _all_geometry(m, keys, q, a, b, walls_x, walls_nx, psi_in, geo):
     ok = True
     for c in range(m):
-        if not _geometry(keys[c], q, a, b, walls_x, walls_nx, psi_in[c], geo[c]):
+        if not _geometry(keys[c], q, a, b, walls_x, walls_nx, psi_in[c], geo, c):
             ok = False
     return ok
 
 
+@jit_alloc
+def _sweep_order(q, a):
+    # bodies sorted by the lower end of their bounding interval along x
+    return np.argsort(q[:, 0] - a)
+
+
+@jit_alloc
+def workspace(q, a, cap):
+    """Scratch arrays of :func:`advance` and :func:`implicit_step` for the bodies at positions q with
+    bounding radii a, and up to ``cap`` candidate contacts.
+
+    Allocated once per run, not once per step, so that the step kernels run without numba's
+    allocator and its atomic reference counts (see :func:`incipient._jit.jit_noalloc`). Layout:
+    ``vec3[4, n, 3]``: external forces, mid-step velocity w, end positions q1, forces;
+    ``body[5, n]``: kink fraction, island |w|, island residual, island update, broad-phase lower ends;
+    ``ibody[5, n]``: kink stops, island root, live bodies, live index, sweep order;
+    ``bbody[3, n]``: island done, island stopped at a kink, body near a contact;
+    ``cont[4, cap]``: xi0, psi0, warm-start psi, xi1; ``geo[2, cap, 16]``: geometry at q0 and q1;
+    ``icont[2, cap]``: candidate keys, live contacts; ``terms[3 cap + 1, 15]``: Jacobian terms;
+    ``dof[2, 3 n]``: right-hand side, mass diagonal; ``jac``: the dense work matrix; ``small[2, 6]``:
+    the mean normal and tangential gradients of a contact; ``blocks[n, 3, 3]`` and ``kry[9, 3 n]``:
+    the Krylov solver's; ``save3[2, n, 3]``, ``isave[cap + 1]``, ``fsave[2, cap]``: the state saved
+    for sub-step retries.
+    """
+    n = q.shape[0]
+    nd = min(3 * n, 90)
+    ibody = np.zeros((5, n), dtype=np.int64)
+    ibody[4] = _sweep_order(q, a)
+    return (np.zeros((4, n, 3)), np.zeros((5, n)), ibody, np.zeros((3, n), dtype=np.bool_),
+            np.zeros((4, cap)), np.zeros((2, cap, 16)), np.zeros((2, cap), dtype=np.int64),
+            np.zeros((3 * cap + 1, 15)), np.zeros((2, 3 * n)), np.zeros((nd, nd)), np.zeros((2, 6)),
+            np.zeros((n, 3, 3)), np.zeros((9, 3 * n)), np.zeros((2, n, 3)), np.zeros(cap + 1, dtype=np.int64),
+            np.zeros((2, cap)))
+
+
 @jit
 def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, loaded, walls_x, walls_nx,
-                  par, gx, gw, flags, counters, ckeys, cxi, cpsi, cn, dt, u_star, load_k):
+                  par, gx, gw, flags, counters, ckeys, cxi, cpsi, cn, dt, u_star, load_k, ws):
     """One step of the implicit energy-consistent midpoint scheme (Eq. 12), solved by Newton.
 
     Unknown: the mid-step velocity ``w``; ``q1 = q0 + dt w``, ``v1 = 2 w - v0`` and
     ``M w = M v0 + dt/2 F`` with F the discrete-gradient contact forces over the step, the spring or
     Coulomb friction, and the gravity, buoyancy, fluid and load forces at the start of the step (smooth,
-    not stiff). Newton steps stop at the kinks of the piecewise-smooth contact forces. Without friction and fluid the step conserves the total energy to the
-    Newton tolerance. Returns True on convergence; the state changes only then.
+    not stiff). Newton steps stop at the kinks of the piecewise-smooth contact forces. Without friction
+    and fluid the step conserves the total energy to the Newton tolerance. ``ws`` is the scratch of
+    :func:`workspace`. Returns True on convergence; the state changes only then.
     """
     n = q.shape[0]
-    fext = np.zeros((n, 3))
+    vec3, body, ibody, bbody, cont, geo, icont, terms, dof, jac_all, small, blocks, kry = ws[:13]
+    fext, w, q1, f = vec3[0], vec3[1], vec3[2], vec3[3]
+    lam_body, isl_w, isl_r, isl_d, lo = body[0], body[1], body[2], body[3], body[4]
+    kinks_body, root, live, didx_l, order = ibody[0], ibody[1], ibody[2], ibody[3], ibody[4]
+    done, isl_k, near = bbody[0], bbody[1], bbody[2]
+    xi0, psi0, psi_warm, xi1 = cont[0], cont[1], cont[2], cont[3]
+    geo0, geo1 = geo[0], geo[1]
+    keys, livec = icont[0], icont[1]
+    rhs_all, mdiag_all = dof[0], dof[1]
     external_forces(q, dyn, a, b, mass, vol, deq, axial, broad, loaded, par, gx, gw, u_star, load_k, flags,
                     counters, fext)
     contacts_on = (flags & NORMAL) != 0
     m = 0
-    cap = ckeys.shape[0]
-    keys = np.empty(cap, dtype=np.int64)
     if contacts_on:
-        m = _candidates(q, v, dyn, a, walls_x, walls_nx, dt, flags, keys)
-    xi0 = np.empty(m)
-    psi0 = np.empty(m)
+        m = _candidates(q, v, dyn, a, walls_x, walls_nx, dt, flags, keys, lo, order)
     _merge_history(keys, m, ckeys, cxi, cpsi, cn[0], xi0, psi0)
-    geo0 = np.empty((m, 16))
-    geo1 = np.empty((m, 16))
     _all_geometry(m, keys, q, a, b, walls_x, walls_nx, psi0, geo0)
-    psi_warm = np.empty(m)
     for c in range(m):
         psi_warm[c] = geo0[c, 13]
-    w = np.zeros_like(v)  # quasi-static start: resting contacts ring at the step rate, w stays small
-    q1 = q.copy()
-    xi1 = np.zeros(m)
-    terms = np.zeros((3 * m + 1, 15))
-    nterm = np.zeros(1, dtype=np.int64)
-    f = np.zeros((n, 3))
+        xi1[c] = 0.0
+    for i in range(n):
+        kinks_body[i] = 0
+        lam_body[i] = 1.0
+        root[i] = i
+        didx_l[i] = -1
+        for k in range(3):
+            w[i, k] = 0.0  # quasi-static start: resting contacts ring at the step rate, w stays small
+            q1[i, k] = q[i, k]
+            f[i, k] = 0.0
+    nterm = 0
     tol = par[P_NEWTON_TOL]
     vscale = par[P_G] * dt
     converged = False
-    kinks_body = np.zeros(n, dtype=np.int64)
-    lam_body = np.ones(n)
     # islands: dynamic bodies joined by candidate contacts; their step equations do not couple, so
     # an island that has converged is frozen while the others iterate
-    root = np.arange(n)
     for c in range(m):
         bi, bj = int(geo0[c, 14]), int(geo0[c, 15])
         if bi >= 0 and dyn[bi] and dyn[bj]:
@@ -574,28 +679,19 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
                 root[max(ri, rj)] = min(ri, rj)
     for i in range(n):
         root[i] = _find(root, i)
-    done = np.zeros(n, dtype=np.bool_)  # indexed by island root
-    for i in range(n):
-        if not dyn[i]:
-            done[i] = True
-    isl_w = np.zeros(n)
-    isl_r = np.zeros(n)
-    isl_d = np.zeros(n)
-    isl_k = np.zeros(n, dtype=np.bool_)
+    for i in range(n):  # indexed by island root
+        done[i] = not dyn[i]
+        isl_k[i] = False
     # the bodies and contacts still iterating, compacted as islands converge, so that the last
     # iterations of a few slow islands cost in proportion to them, not to the scene
-    live = np.empty(n, dtype=np.int64)
     nl = 0
     for i in range(n):
         if dyn[i]:
             live[nl] = i
             nl += 1
-    livec = np.arange(m)
+    for c in range(m):
+        livec[c] = c
     nlc = m
-    didx_l = np.full(n, -1, dtype=np.int64)
-    rhs_all = np.empty(3 * nl)
-    mdiag_all = np.empty(3 * nl)
-    jac_all = np.empty((min(3 * nl, 90), min(3 * nl, 90)))  # the dense path, once few bodies are left
     for it in range(int(par[P_MAXIT])):
         counters[C_NEWTON] += 1
         # compact the live lists
@@ -618,17 +714,18 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
                 livec[k2] = c
                 k2 += 1
         nlc = k2
-        cl = livec[:nlc]
         for li in range(nl):
             i = live[li]
             for k in range(3):
                 q1[i, k] = q[i, k] + dt * w[i, k]
                 f[i, k] = fext[i, k]
-        for c in cl:
-            _geometry(keys[c], q1, a, b, walls_x, walls_nx, psi_warm[c], geo1[c])
-        nterm[0] = 0
+        for ci in range(nlc):
+            c = livec[ci]
+            _geometry(keys[c], q1, a, b, walls_x, walls_nx, psi_warm[c], geo1, c)
+        nterm = 0
         if contacts_on:
-            _contact_forces(cl, geo0, geo1, q, q1, mass, inertia, didx_l, xi0, par, flags, f, xi1, terms, nterm, dt)
+            nterm = _contact_forces(livec, nlc, geo0, geo1, q, q1, mass, inertia, didx_l, xi0, par, flags, f, xi1,
+                                    terms, dt, small)
         ndl = 3 * nl
         rhs_l = rhs_all[:ndl]
         mdiag_l = mdiag_all[:ndl]
@@ -668,14 +765,14 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
                 for k in range(3):
                     rhs_l[3 * li + k] = 0.0
         jac_l = jac_all[:ndl, :ndl] if ndl <= 90 else jac_all
-        if not _solve_newton(terms, nterm[0], didx_l, mdiag_l, rhs_l, jac_l):
+        if not _solve_newton(terms, nterm, didx_l, mdiag_l, rhs_l, jac_l, blocks, kry):
             break
         if contacts_on:
             # stop just past the first kink, so that the next Jacobian is the one of the far side;
             # each body has a budget of such stops, after which it takes full Newton steps
             for li in range(nl):
                 lam_body[live[li]] = 1.0
-            _first_kink(cl, geo0, geo1, q, q1, rhs_l, didx_l, xi0, par, flags, dt, lam_body)
+            _first_kink(livec, nlc, geo0, geo1, q, q1, rhs_l, didx_l, xi0, par, flags, dt, lam_body)
             for li in range(nl):
                 i = live[li]
                 if lam_body[i] < 1.0:
@@ -714,7 +811,8 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
     if converged and m > 0:
         # a step may not carry a body through another: a body near others that moves more than a
         # quarter of its minor semi-axis in one step is retried with sub-steps
-        near = np.zeros(n, dtype=np.bool_)
+        for i in range(n):
+            near[i] = False
         for c in range(m):
             if geo0[c, 14] >= 0:
                 near[int(geo0[c, 14])] = True
@@ -736,7 +834,7 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
                 f[i, k] = fext[i, k]
         for c in range(m):
             livec[c] = c
-        _contact_forces(livec, geo0, geo1, q, q1, mass, inertia, didx, xi0, par, flags, f, xi1, terms, nterm, dt)
+        _contact_forces(livec, m, geo0, geo1, q, q1, mass, inertia, didx, xi0, par, flags, f, xi1, terms, dt, small)
     for i in range(n):
         if dyn[i]:
             for k in range(3):
@@ -756,7 +854,7 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
     return True
 
 
-@jit
+@jit_alloc
 def forces_at(q, v, dyn, a, b, mass, vol, deq, axial, broad, loaded, walls_x, walls_nx, par, gx, gw, flags,
               counters, ckeys, cxi, cpsi, cn, dt, u_star, load_k, f, keys, geo, tspring):
     """Forces at one pose (no step): external forces plus penalty ``K_N <-g>`` and capped spring friction.
@@ -768,7 +866,7 @@ def forces_at(q, v, dyn, a, b, mass, vol, deq, axial, broad, loaded, walls_x, wa
                     counters, f)
     m = 0
     if flags & NORMAL:
-        m = _candidates(q, v, dyn, a, walls_x, walls_nx, dt, flags, keys)
+        m = _candidates(q, v, dyn, a, walls_x, walls_nx, dt, flags, keys, np.empty(q.shape[0]), _sweep_order(q, a))
     xi0 = np.empty(m)
     psi0 = np.empty(m)
     _merge_history(keys, m, ckeys, cxi, cpsi, cn[0], xi0, psi0)
@@ -796,7 +894,7 @@ def forces_at(q, v, dyn, a, b, mass, vol, deq, axial, broad, loaded, walls_x, wa
     return m
 
 
-@jit
+@jit_alloc
 def explicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, loaded, walls_x, walls_nx,
                   par, gx, gw, flags, counters, ckeys, cxi, cpsi, cn, dt, u_star, load_k):
     """One step of the explicit baseline (symplectic Euler): forces at q0, then v1, then q1 = q0 + dt v1.
@@ -851,7 +949,7 @@ def explicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
     return True
 
 
-@jit
+@jit_alloc
 def energy(q, v, dyn, a, b, mass, inertia, vol, walls_x, walls_nx, par, flags, ckeys, cxi, cpsi, cn):
     """Total mechanical energy: kinetic, gravity minus buoyancy, penalty springs, tangential springs."""
     n = q.shape[0]
@@ -863,30 +961,40 @@ def energy(q, v, dyn, a, b, mass, inertia, vol, walls_x, walls_nx, par, flags, c
                 e += mass[i] * par[P_G] * q[i, 1]
             if flags & BUOYANCY:
                 e -= par[P_RHOF] * vol[i] * par[P_G] * q[i, 1]
-    geo = np.empty(16)
+    geo = np.empty((1, 16))
     for c in range(cn[0]):
-        _geometry(ckeys[c], q, a, b, walls_x, walls_nx, cpsi[c], geo)
-        if geo[0] < 0.0 and (flags & NORMAL):
-            e += 0.5 * par[P_KN] * geo[0] ** 2
+        _geometry(ckeys[c], q, a, b, walls_x, walls_nx, cpsi[c], geo, 0)
+        if geo[0, 0] < 0.0 and (flags & NORMAL):
+            e += 0.5 * par[P_KN] * geo[0, 0] ** 2
         e += 0.5 * par[P_KT] * cxi[c] ** 2
     return e
 
 
-@jit
+@jit_noalloc
 def advance(implicit, q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, loaded, walls_x, walls_nx,
-            par, gx, gw, flags, counters, ckeys, cxi, cpsi, cn, dt, u_star, load_k, max_depth):
+            par, gx, gw, flags, counters, ckeys, cxi, cpsi, cn, dt, u_star, load_k, max_depth, ws):
     """One step of size dt; if Newton fails, retry as 2, 4, ... sub-steps (up to 2**max_depth).
 
     Never accepts a step that did not converge: returns False (state unchanged) if every retry fails.
+    ``ws``: the scratch of :func:`workspace` (unused by the explicit scheme).
     """
     if not implicit:
         return explicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, loaded, walls_x,
                              walls_nx, par, gx, gw, flags, counters, ckeys, cxi, cpsi, cn, dt, u_star, load_k)
     if implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, loaded, walls_x, walls_nx,
-                     par, gx, gw, flags, counters, ckeys, cxi, cpsi, cn, dt, u_star, load_k):
+                     par, gx, gw, flags, counters, ckeys, cxi, cpsi, cn, dt, u_star, load_k, ws):
         return True
-    q_save, v_save = q.copy(), v.copy()
-    k_save, x_save, p_save, n_save = ckeys.copy(), cxi.copy(), cpsi.copy(), cn[0]
+    save3, isave, fsave = ws[13], ws[14], ws[15]
+    nk = ckeys.shape[0]
+    for i in range(q.shape[0]):
+        for k in range(3):
+            save3[0, i, k] = q[i, k]
+            save3[1, i, k] = v[i, k]
+    for c in range(nk):
+        isave[c] = ckeys[c]
+        fsave[0, c] = cxi[c]
+        fsave[1, c] = cpsi[c]
+    isave[nk] = cn[0]
     for depth in range(1, max_depth + 1):
         nsub = 2**depth
         ok = True
@@ -894,21 +1002,33 @@ def advance(implicit, q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, bro
         for s in range(nsub):
             if not implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, loaded, walls_x,
                                  walls_nx, par, gx, gw, flags, counters, ckeys, cxi, cpsi, cn, dt / nsub, u_star,
-                                 load_k):
+                                 load_k, ws):
                 ok = False
                 break
         if ok:
             return True
-        q[:] = q_save
-        v[:] = v_save
-        ckeys[:] = k_save
-        cxi[:] = x_save
-        cpsi[:] = p_save
-        cn[0] = n_save
+        for i in range(q.shape[0]):
+            for k in range(3):
+                q[i, k] = save3[0, i, k]
+                v[i, k] = save3[1, i, k]
+        for c in range(nk):
+            ckeys[c] = isave[c]
+            cxi[c] = fsave[0, c]
+            cpsi[c] = fsave[1, c]
+        cn[0] = isave[nk]
     return False
 
 
-@jit
+@jit_alloc
+def step(implicit, q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, loaded, walls_x, walls_nx,
+         par, gx, gw, flags, counters, ckeys, cxi, cpsi, cn, dt, u_star, load_k, max_depth):
+    """:func:`advance` with its own workspace (one step called from Python)."""
+    ws = workspace(q, a, ckeys.shape[0])
+    return advance(implicit, q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, loaded, walls_x,
+                   walls_nx, par, gx, gw, flags, counters, ckeys, cxi, cpsi, cn, dt, u_star, load_k, max_depth, ws)
+
+
+@jit_alloc
 def run(implicit, q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, loaded, walls_x, walls_nx,
         par, gx, gw, flags, counters, ckeys, cxi, cpsi, cn, n_steps, u0, u_rate, u_max, k0, k_rate, k_max, watch,
         x_stop, onset_dist, onset_rot, stride, record, max_depth):
@@ -923,6 +1043,7 @@ def run(implicit, q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
     left the bed; ``onset_contacts`` the number of touching contacts at the onset step.
     """
     dt = par[P_DT]
+    ws = workspace(q, a, ckeys.shape[0])
     x0 = q[watch, 0] if watch >= 0 else 0.0
     y0 = q[watch, 1] if watch >= 0 else 0.0
     t0 = q[watch, 2] if watch >= 0 else 0.0
@@ -933,7 +1054,7 @@ def run(implicit, q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
         t = (s + 0.5) * dt
         ok = advance(implicit, q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, loaded, walls_x,
                      walls_nx, par, gx, gw, flags, counters, ckeys, cxi, cpsi, cn, dt, min(u0 + u_rate * t, u_max),
-                     min(k0 + k_rate * t, k_max), max_depth)
+                     min(k0 + k_rate * t, k_max), max_depth, ws)
         if not ok:
             return 2, s, onset, rows, onset_contacts
         if watch >= 0:

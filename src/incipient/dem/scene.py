@@ -243,7 +243,7 @@ class Scene:
     def step(self, st: State, u_star: float = 0.0, load_k: float = 0.0, dt: float | None = None) -> bool:
         """One step (with sub-step retries for the implicit scheme). Returns False if it failed."""
         dt = self.dt if dt is None else dt
-        ok = kr.advance(self.integrator == "implicit", *self._args(st), dt, float(u_star), float(load_k),
+        ok = kr.step(self.integrator == "implicit", *self._args(st), dt, float(u_star), float(load_k),
                         self.max_depth)
         if ok:
             st.t += dt
