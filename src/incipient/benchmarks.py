@@ -60,20 +60,23 @@ def bench_dem() -> list:
     from .dem.threshold import static_threshold
 
     out = []
-    b = bench_scene("pocket", steps=40000)
+    b = bench_scene("pocket", steps=20000, repeat=7)
     out.append({"name": "DEM pocket scene, implicit step", "median_s": b["us_per_step"] * 1e-6,
-                "min_s": b["us_per_step"] * 1e-6, "target_s": 5e-6, "detail": b})
+                "min_s": b["us_per_step_min"] * 1e-6, "target_s": 5e-6, "detail": b})
+    runs = []
     static_threshold(Parameters(f=0.75, alpha_deg=15.0), 1e-3)  # warm-up
-    med, best = timeit(lambda: static_threshold(Parameters(f=0.75, alpha_deg=15.0), 1e-3), repeat=3, warmup=0)
+    med, best = timeit(lambda: runs.append(static_threshold(Parameters(f=0.75, alpha_deg=15.0), 1e-3)),
+                       repeat=3, warmup=0)
     out.append({"name": "DEM threshold (static load, f = 0.75, alpha = 15, a = 1 mm)", "median_s": med,
-                "min_s": best, "target_s": 2.0})
+                "min_s": best, "target_s": 2.0,
+                "detail": {"steps": runs[-1].steps, "us_per_step": med / runs[-1].steps * 1e6}})
     sizes = (100, 1000, 10000)
     per = []
     for n in sizes:
-        r = bench_scene("bed", bodies=n, steps=max(3, 20000 // n))
+        r = bench_scene("bed", bodies=n, steps=20, repeat=5)
         per.append(r["us_per_step"])
         out.append({"name": f"DEM bed scene, {n} bodies, per step", "median_s": r["us_per_step"] * 1e-6,
-                    "min_s": r["us_per_step"] * 1e-6, "target_s": None, "detail": r})
+                    "min_s": r["us_per_step_min"] * 1e-6, "target_s": None, "detail": r})
     exponent = math.log(per[-1] / per[0]) / math.log(sizes[-1] / sizes[0])
     out.append({"name": "DEM bed scene: exponent of time per step in bodies (100 to 10000)", "value": exponent,
                 "target": 1.1})

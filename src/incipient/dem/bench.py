@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import statistics
 import time
 
 from ..parameters import Parameters
@@ -11,12 +12,17 @@ from .scenes import bed_scene, pocket_scene
 __all__ = ["bench_scene"]
 
 
-def bench_scene(scene: str = "pocket", bodies: int | None = None, steps: int | None = None) -> dict:
+def bench_scene(scene: str = "pocket", bodies: int | None = None, steps: int | None = None,
+                repeat: int = 5) -> dict:
     """Wall time per implicit step, measured on a scene after a warm-up (compilation excluded).
 
-    pocket: the particle resting in its pocket under a held load of 0.3 (W - lift); bed: ``bodies``
-    ellipses settling on a row of cylinders between walls.
+    pocket: the particle resting in its pocket under a held load of 0.3 (W - lift), applied at once
+    (so that its contacts ring); bed: ``bodies`` ellipses settling on a row of cylinders between
+    walls, the same 20 steps for every size by default (the settling slows down, so equal windows are
+    what makes sizes comparable). Every repeat runs the same steps from the same saved state; the
+    median over ``repeat`` runs is ``us_per_step`` and the minimum ``us_per_step_min``.
     """
+    repeat = check_int("repeat", repeat, 1, 1000)
     if scene == "pocket":
         sc = pocket_scene(Parameters(f=0.75, alpha_deg=15.0), 1e-3)
         n_bodies = 1
@@ -25,15 +31,21 @@ def bench_scene(scene: str = "pocket", bodies: int | None = None, steps: int | N
     elif scene == "bed":
         n_bodies = check_int("bodies", 100 if bodies is None else bodies, 1)
         sc = bed_scene(n_bodies)
-        steps = check_int("steps", max(20, 20000 // n_bodies) if steps is None else steps, 1)
+        steps = check_int("steps", 20 if steps is None else steps, 1)
         kw = {}
     else:
         raise ValueError(f"scene must be 'pocket' or 'bed', got {scene!r}")
-    st = sc.state()
-    sc.run(st, 20, **kw)  # warm-up: compile or load the cache, settle the first contacts
-    t = time.perf_counter()
-    out = sc.run(st, steps, **kw)
-    seconds = time.perf_counter() - t
-    return {"scene": scene, "bodies": n_bodies, "steps": out["steps"], "us_per_step": seconds / max(out["steps"], 1) * 1e6,
-            "integrator": sc.integrator, "status": out["status"], "newton_iterations": int(sc.counters[2]),
+    st0 = sc.state()
+    sc.run(st0, 20, **kw)  # warm-up: compile or load the cache, settle the first contacts
+    times = []
+    for _ in range(repeat):
+        st = st0.copy()
+        sc.counters[:] = 0
+        t = time.perf_counter()
+        out = sc.run(st, steps, **kw)
+        times.append((time.perf_counter() - t) / max(out["steps"], 1) * 1e6)
+    return {"scene": scene, "bodies": n_bodies, "steps": out["steps"], "repeat": repeat,
+            "us_per_step": statistics.median(times), "us_per_step_min": min(times),
+            "integrator": sc.integrator, "status": out["status"],
+            "newton_iterations_per_step": float(sc.counters[2]) / max(out["steps"], 1),
             "failed_steps": int(sc.counters[3])}

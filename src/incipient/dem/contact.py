@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 
-from .._jit import jit
+from .._jit import jit_noalloc as jit
 from ..ellipse import support_point, support_point_cs
 
 __all__ = ["pair_geometry", "wall_geometry"]

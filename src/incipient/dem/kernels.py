@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from .._jit import jit, jit_alloc, jit_noalloc
+from .._jit import jit_alloc, jit_noalloc
 from ..flow import _laminar_height, _turbulent_factor
 from ..hydrodynamics import drag_lift_kernel
 from .contact import pair_geometry, wall_geometry
@@ -30,7 +30,7 @@ N_PAR = 14
 C_DRAG, C_LIFT, C_NEWTON, C_FAIL, C_SUB, C_CONTACTS = range(6)
 
 
-@jit
+@jit_noalloc
 def fluid_force(i, q, a, b, deq, axial, broad, par, gx, gw, u_star, flags, counters):
     """Drag and lift on body i at its current pose (Eq. 2 with Eqs. 3-8 of the analytic library)."""
     th = q[i, 2]
@@ -55,7 +55,7 @@ def fluid_force(i, q, a, b, deq, axial, broad, par, gx, gw, u_star, flags, count
     return drag, lift
 
 
-@jit
+@jit_noalloc
 def external_forces(q, dyn, a, b, mass, vol, deq, axial, broad, loaded, par, gx, gw, u_star, load_k, flags,
                     counters, out):
     """Gravity, buoyancy, fluid forces and the static load at the centroids, into ``out[n, 3]``."""
@@ -79,7 +79,7 @@ def external_forces(q, dyn, a, b, mass, vol, deq, axial, broad, loaded, par, gx,
             out[i, 0] += load_k * (mass[i] - rho_f * vol[i]) * g
 
 
-@jit
+@jit_noalloc
 def broad_phase(q, dyn, a, walls_x, walls_nx, margin, flags, keys, lo, order):
     """Candidate pairs by sweep-and-prune along x on bounding circles (radius a). Sorted pair keys.
 
@@ -127,7 +127,7 @@ def broad_phase(q, dyn, a, walls_x, walls_nx, margin, flags, keys, lo, order):
     return m
 
 
-@jit
+@jit_noalloc
 def _heapsort(x, m):
     # in-place heapsort of x[:m] (the step kernels run without numba's allocator, see _jit.jit_noalloc)
     for start in range(m // 2 - 1, -1, -1):
@@ -139,7 +139,7 @@ def _heapsort(x, m):
         _sift(x, 0, end)
 
 
-@jit
+@jit_noalloc
 def _sift(x, root, end):
     while True:
         child = 2 * root + 1
@@ -155,7 +155,7 @@ def _sift(x, root, end):
         root = child
 
 
-@jit
+@jit_noalloc
 def _find(root, i):
     # union-find root with path halving
     while root[i] != i:
@@ -164,7 +164,7 @@ def _find(root, i):
     return i
 
 
-@jit
+@jit_noalloc
 def _candidates(q, v, dyn, a, walls_x, walls_nx, dt, flags, keys, lo, order):
     """Candidate contacts of a step: the broad phase with a margin that covers the step's motion."""
     vmax = 0.0
@@ -176,7 +176,7 @@ def _candidates(q, v, dyn, a, walls_x, walls_nx, dt, flags, keys, lo, order):
     return broad_phase(q, dyn, a, walls_x, walls_nx, 2.0 * dt * vmax + 0.25 * amin, flags, keys, lo, order)
 
 
-@jit
+@jit_noalloc
 def _geometry(key, q, a, b, walls_x, walls_nx, psi0, out, row):
     """Gap and generalized gradients of one candidate contact at positions q.
 
@@ -221,7 +221,7 @@ def _geometry(key, q, a, b, walls_x, walls_nx, psi0, out, row):
     return ok
 
 
-@jit
+@jit_noalloc
 def _inv3(m):
     # in-place inverse of a 3x3 matrix by its adjugate (the diagonal blocks are far from singular)
     a, b, c = m[0, 0], m[0, 1], m[0, 2]
@@ -234,7 +234,7 @@ def _inv3(m):
     m[2, 0], m[2, 1], m[2, 2] = C / det, -(a * h - b * g) / det, (a * e - b * d) / det
 
 
-@jit
+@jit_noalloc
 def _solve_dense(jac, rhs):
     # Gaussian elimination with partial pivoting, in place (deterministic)
     m = rhs.shape[0]
@@ -269,7 +269,7 @@ def _solve_dense(jac, rhs):
     return True
 
 
-@jit
+@jit_noalloc
 def _merge_history(keys, m, keys_prev, xi_prev, psi_prev, nprev, xi0, psi0):
     # both key lists are sorted: carry the tangential spring and the warm start of surviving contacts
     p = 0
@@ -284,7 +284,7 @@ def _merge_history(keys, m, keys_prev, xi_prev, psi_prev, nprev, xi0, psi0):
             psi0[c] = np.nan
 
 
-@jit
+@jit_noalloc
 def _term(terms, nt, coef, bi, bj, u, ur, uo, w, wr, wo):
     # one rank-one Jacobian term coef u w^T over the dofs of bodies bi (< 0: a wall) and bj, with
     # u = u[ur, uo:uo + 6] and w = w[wr, wo:wo + 6]
@@ -297,7 +297,7 @@ def _term(terms, nt, coef, bi, bj, u, ur, uo, w, wr, wo):
     return nt + 1
 
 
-@jit
+@jit_noalloc
 def _contact_forces(cl, ncl, geo0, geo1, q0, q1, mass, inertia, didx, xi0, par, flags, fout, xi1, terms, dt, gv):
     """Energy-consistent contact forces over a step, and their Jacobian terms.
 
@@ -396,7 +396,7 @@ def _contact_forces(cl, ncl, geo0, geo1, q0, q1, mass, inertia, didx, xi0, par, 
     return nt
 
 
-@jit
+@jit_noalloc
 def _first_kink(cl, ncl, geo0, geo1, q0, q1, delta, didx, xi0, par, flags, dt, lam_body):
     """Per body, the fraction in (0, 1] of its Newton step up to the first kink of its contact forces.
 
@@ -449,7 +449,7 @@ def _first_kink(cl, ncl, geo0, geo1, q0, q1, delta, didx, xi0, par, flags, dt, l
         lam_body[bj] = min(lam_body[bj], lam)
 
 
-@jit
+@jit_noalloc
 def _apply_terms(terms, nt, didx, x, y):
     # y += sum_t coef u (w . x), over the dynamic degrees of freedom
     for t in range(nt):
@@ -471,7 +471,7 @@ def _apply_terms(terms, nt, didx, x, y):
                 y[3 * didx[bj] + k] += s * terms[t, 6 + k]
 
 
-@jit
+@jit_noalloc
 def _dot(x, y, m):
     # sequential dot product of the first m entries (fixed order: bit-reproducible)
     t = 0.0
@@ -480,7 +480,7 @@ def _dot(x, y, m):
     return t
 
 
-@jit
+@jit_noalloc
 def _block_apply(blocks, x, y, nb):
     # y = blockdiag(blocks) x, one 3x3 block per body
     for d in range(nb):
@@ -489,7 +489,7 @@ def _block_apply(blocks, x, y, nb):
                             + blocks[d, r, 2] * x[3 * d + 2])
 
 
-@jit
+@jit_noalloc
 def _operator(terms, nt, didx, mdiag, x, y, m):
     # y = (M + sum of rank-one terms) x
     for k in range(m):
@@ -497,7 +497,7 @@ def _operator(terms, nt, didx, mdiag, x, y, m):
     _apply_terms(terms, nt, didx, x, y)
 
 
-@jit
+@jit_noalloc
 def _solve_newton(terms, nt, didx, mdiag, rhs, jac, blocks, kry):
     """Solve (M + sum of rank-one terms) x = rhs in place of rhs: dense Gaussian elimination for small
     systems (``jac`` is the work matrix), BiCGSTAB otherwise (``blocks[n, 3, 3]`` and ``kry[9, 3 n]``
@@ -579,7 +579,7 @@ def _solve_newton(terms, nt, didx, mdiag, rhs, jac, blocks, kry):
     return rnorm <= 1e-9 * bnorm
 
 
-@jit
+@jit_noalloc
 def _all_geometry(m, keys, q, a, b, walls_x, walls_nx, psi_in, geo):
     ok = True
     for c in range(m):
@@ -623,7 +623,7 @@ def workspace(q, a, cap):
             np.zeros((2, cap)))
 
 
-@jit
+@jit_noalloc
 def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, loaded, walls_x, walls_nx,
                   par, gx, gw, flags, counters, ckeys, cxi, cpsi, cn, dt, u_star, load_k, ws):
     """One step of the implicit energy-consistent midpoint scheme (Eq. 12), solved by Newton.
