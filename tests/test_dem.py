@@ -236,3 +236,23 @@ def test_settle_only_if_asked_then_threshold():
     assert not static_threshold(params, 1e-3).at_rest
     res = static_threshold(params, 1e-3, settle=True)
     assert res.at_rest and res.onset is not None and res.mechanism.startswith("settled from alpha = 35")
+
+
+def test_runs_are_bit_reproducible():
+    # the step's scratch is uninitialised memory (np.empty) that must never be read: the same run
+    # from the same state gives the same bits, also after other scenes have dirtied the heap
+    sc = bed_scene(12, seed=3)
+    st0 = sc.state()
+    sc.run(st0, 30)
+    first = st0.copy()
+    sc.run(first, 60)
+    bounce = bounce_scene()
+    bounce.run(bounce.state(), 200)
+    other = pocket_scene(Parameters(f=0.5, alpha_deg=15.0), 1e-3)
+    other.run(other.state(), 50, load_k=0.8)
+    again = st0.copy()
+    sc.run(again, 60)
+    for name in ("q", "v", "keys", "xi", "n_contacts"):
+        assert np.array_equal(getattr(first, name), getattr(again, name)), name
+    n = int(first.n_contacts[0])
+    assert np.array_equal(first.psi[:n], again.psi[:n])

@@ -614,13 +614,15 @@ def workspace(q, a, cap):
     """
     n = q.shape[0]
     nd = min(3 * n, 90)
-    ibody = np.zeros((5, n), dtype=np.int64)
+    ibody = np.empty((5, n), dtype=np.int64)
     ibody[4] = _sweep_order(q, a)
-    return (np.zeros((4, n, 3)), np.zeros((5, n)), ibody, np.zeros((3, n), dtype=np.bool_),
-            np.zeros((4, cap)), np.zeros((2, cap, 16)), np.zeros((2, cap), dtype=np.int64),
-            np.zeros((3 * cap + 1, 15)), np.zeros((2, 3 * n)), np.zeros((nd, nd)), np.zeros((2, 6)),
-            np.zeros((n, 3, 3)), np.zeros((9, 3 * n)), np.zeros((2, n, 3)), np.zeros(cap + 1, dtype=np.int64),
-            np.zeros((2, cap)))
+    # np.empty, not zeros: every entry is written before it is read, and untouched pages of a large
+    # scene's contact arrays then cost nothing
+    return (np.empty((4, n, 3)), np.empty((5, n)), ibody, np.empty((3, n), dtype=np.bool_),
+            np.empty((4, cap)), np.empty((2, cap, 16)), np.empty((2, cap), dtype=np.int64),
+            np.empty((3 * cap + 1, 15)), np.empty((2, 3 * n)), np.empty((nd, nd)), np.empty((2, 6)),
+            np.empty((n, 3, 3)), np.empty((9, 3 * n)), np.empty((2, n, 3)), np.empty(cap + 1, dtype=np.int64),
+            np.empty((2, cap)))
 
 
 @jit_noalloc
