@@ -41,7 +41,7 @@ def _papermill(tmp_path, *args):
 def test_panel_notebook_smoke_run(tmp_path):
     r = _papermill(tmp_path)
     assert r.returncode == 0, r.stderr[-2000:]
-    for name in ("panel.png", "panel.svg", "shields.png", "curves.csv", "provenance.json"):
+    for name in ("panel.png", "panel.svg", "shields_f0.75_a15.png", "curves.csv", "provenance.json"):
         assert (tmp_path / name).stat().st_size > 0, name
     rows = list(csv.DictReader((tmp_path / "curves.csv").open()))
     assert {r["mode"] for r in rows} == {"rolling", "sliding", "special"}

@@ -124,6 +124,22 @@ def test_deep_initial_penetration_is_finite_and_conserves_energy():
         assert out["status"] == "failed"  # a step it could not solve is reported, never accepted
 
 
+@pytest.mark.parametrize("dt, t_c", [(1e-5, 1e-7), (1e-5, 1e-4), (1e-5, 1e-3), (1e-6, 1e-5), (1e-6, 1e-7)])
+def test_small_steps_converge_down_to_rounding(dt, t_c):
+    # steps far below the paper's: the Newton updates reach the rounding of the positions before the
+    # relative tolerance; the step must still be accepted (these cells of the stability map used to fail)
+    sphere = Parameters(f=1.0, alpha_deg=0.0)
+    mass = pocket_scene(sphere, 1e-3, effects=("gravity", "normal_contact")).mass[0]
+    k = float(mass / t_c**2)
+    sc = pocket_scene(sphere, 1e-3, effects=("gravity", "normal_contact"), dt=dt, k_n=k, k_t=k)
+    s = sc.state()
+    s.v[0, 1] = -0.01
+    e0 = sc.energy(s)
+    out = sc.run(s, 400)
+    assert out["status"] == "steps" and sc.counters[3] == 0
+    assert abs(sc.energy(s) / e0 - 1) < 1e-6
+
+
 def test_paper_settings_smallest_particle_stays_bounded():
     params = Parameters(f=0.5, alpha_deg=0.0)
     sc = resting_scene(params, 5e-5)

@@ -26,6 +26,7 @@ GRAVITY, BUOYANCY, DRAG, LIFT, NORMAL, FRICTION, WALLS, LOAD = 1, 2, 4, 8, 16, 3
 # indices of the scalar parameter vector `par`
 P_DT, P_KN, P_KT, P_MU, P_MUW, P_G, P_RHOF, P_NU, P_REGIME, P_LEVEL, P_Y0, P_KAPPA, P_NEWTON_TOL, P_MAXIT = range(14)
 N_PAR = 14
+EPS = 2.220446049250313e-16  # the unit roundoff of float64 (np.finfo(float).eps)
 # counters: evaluations of drag, of lift, Newton iterations, failed steps, sub-steps, contacts
 C_DRAG, C_LIFT, C_NEWTON, C_FAIL, C_SUB, C_CONTACTS = range(6)
 
@@ -602,7 +603,8 @@ def workspace(q, a, cap):
     Allocated once per run, not once per step, so that the step kernels run without numba's
     allocator and its atomic reference counts (see :func:`incipient._jit.jit_noalloc`). Layout:
     ``vec3[4, n, 3]``: external forces, mid-step velocity w, end positions q1, forces;
-    ``body[5, n]``: kink fraction, island |w|, island residual, island update, broad-phase lower ends;
+    ``body[6, n]``: kink fraction, island |w|, island residual, island update, broad-phase lower ends,
+    island rounding floor;
     ``ibody[5, n]``: kink stops, island root, live bodies, live index, sweep order;
     ``bbody[3, n]``: island done, island stopped at a kink, body near a contact;
     ``cont[4, cap]``: xi0, psi0, warm-start psi, xi1; ``geo[2, cap, 16]``: geometry at q0 and q1;
@@ -618,7 +620,7 @@ def workspace(q, a, cap):
     ibody[4] = _sweep_order(q, a)
     # np.empty, not zeros: every entry is written before it is read, and untouched pages of a large
     # scene's contact arrays then cost nothing
-    return (np.empty((4, n, 3)), np.empty((5, n)), ibody, np.empty((3, n), dtype=np.bool_),
+    return (np.empty((4, n, 3)), np.empty((6, n)), ibody, np.empty((3, n), dtype=np.bool_),
             np.empty((4, cap)), np.empty((2, cap, 16)), np.empty((2, cap), dtype=np.int64),
             np.empty((3 * cap + 1, 15)), np.empty((2, 3 * n)), np.empty((nd, nd)), np.empty((2, 6)),
             np.empty((n, 3, 3)), np.empty((9, 3 * n)), np.empty((2, n, 3)), np.empty(cap + 1, dtype=np.int64),
@@ -640,7 +642,7 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
     n = q.shape[0]
     vec3, body, ibody, bbody, cont, geo, icont, terms, dof, jac_all, small, blocks, kry = ws[:13]
     fext, w, q1, f = vec3[0], vec3[1], vec3[2], vec3[3]
-    lam_body, isl_w, isl_r, isl_d, lo = body[0], body[1], body[2], body[3], body[4]
+    lam_body, isl_w, isl_r, isl_d, lo, isl_p = body[0], body[1], body[2], body[3], body[4], body[5]
     kinks_body, root, live, didx_l, order = ibody[0], ibody[1], ibody[2], ibody[3], ibody[4]
     done, isl_k, near = bbody[0], bbody[1], bbody[2]
     xi0, psi0, psi_warm, xi1 = cont[0], cont[1], cont[2], cont[3]
@@ -736,6 +738,7 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
             isl_w[r_i] = 0.0
             isl_r[r_i] = 0.0
             isl_d[r_i] = 0.0
+            isl_p[r_i] = 0.0
             isl_k[r_i] = False
         for li in range(nl):
             i = live[li]
@@ -747,6 +750,10 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
                 rhs_l[d + k] = -(mdiag_l[d + k] * (w[i, k] - v[i, k]) - 0.5 * dt * f[i, k])
             r_i = root[i]
             isl_w[r_i] = max(isl_w[r_i], abs(w[i, 0]) + abs(w[i, 1]) + abs(w[i, 2]) * a[i])
+            # the velocity that moves the body by a few rounding units of its position in one step: the
+            # gaps, and so the Newton updates, are not known more precisely than that (a floor that
+            # matters only for steps far below the paper's)
+            isl_p[r_i] = max(isl_p[r_i], 8.0 * EPS * (abs(q[i, 0]) + abs(q[i, 1]) + a[i]) / dt)
             # the residual as a velocity (the step equations scaled by the mass)
             isl_r[r_i] = max(isl_r[r_i], (abs(rhs_l[d]) + abs(rhs_l[d + 1])) / mdiag_l[d]
                              + abs(rhs_l[d + 2]) / mdiag_l[d + 2] * a[i])
@@ -803,7 +810,7 @@ def implicit_step(q, v, dyn, didx, a, b, mass, inertia, vol, deq, axial, broad, 
             i = live[li]
             r_i = root[i]
             if r_i == i and not done[r_i]:
-                if not isl_k[r_i] and isl_d[r_i] <= tol * max(isl_w[r_i], vscale):
+                if not isl_k[r_i] and isl_d[r_i] <= max(tol * max(isl_w[r_i], vscale), isl_p[r_i]):
                     done[r_i] = True
                 else:
                     all_done = False
