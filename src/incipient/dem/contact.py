@@ -43,7 +43,9 @@ def pair_geometry(xi, yi, ti, ai, bi, xj, yj, tj, aj, bj, psi0):
     psi = psi0
     if not math.isfinite(psi):
         psi = math.atan2(dy, dx)
-    ci, si, cj, sj = math.cos(ti), math.sin(ti), math.cos(tj), math.sin(tj)
+    # orientations (unused for a circle: its support point does not depend on it)
+    ci, si = (math.cos(ti), math.sin(ti)) if ai != bi else (1.0, 0.0)
+    cj, sj = (math.cos(tj), math.sin(tj)) if aj != bj else (1.0, 0.0)
     scale = max(ai, aj)
     ok = False
     fresh = False  # whether the support points below are those of the current psi
