@@ -17,13 +17,13 @@ from __future__ import annotations
 
 import math
 
-from .._jit import jit_noalloc as jit
+from .._jit import jit_noalloc
 from ..ellipse import support_point, support_point_cs
 
 __all__ = ["pair_geometry", "wall_geometry"]
 
 
-@jit
+@jit_noalloc
 def pair_geometry(xi, yi, ti, ai, bi, xj, yj, tj, aj, bj, psi0):
     """Gap, normal and contact points of bodies i and j (ellipses; a circle has a = b).
 
@@ -81,7 +81,7 @@ def pair_geometry(xi, yi, ti, ai, bi, xj, yj, tj, aj, bj, psi0):
     return g, c, s, xi + sx_i, yi + sy_i, xj + sx_j, yj + sy_j, psi, ok
 
 
-@jit
+@jit_noalloc
 def wall_geometry(x, y, t, a, b, wall_x, wall_nx):
     """Gap of a body to the vertical wall ``x = wall_x`` whose normal ``(wall_nx, 0)`` points into the domain.
 

@@ -183,8 +183,8 @@ def _geometry(key, q, a, b, walls_x, walls_nx, psi0, out, row):
 
     Row ``row`` of ``out`` receives ``[g, gi0..gi2, gj0..gj2, ti0..ti2, tj0..tj2, psi, i, j]``
     (gradients of the normal gap and of the tangential displacement with respect to (x, y, theta) of
-    i and of j). Rows and indices rather than array views: in a loop, every view costs an atomic
-    reference count, which made up a third of the step's time.
+    i and of j). A row index rather than an array view, so that callers compiled with numba's reference
+    counts (``forces_at``, ``energy``) make no view per contact (see :func:`incipient._jit.jit_noalloc`).
     """
     n = q.shape[0]
     nw = walls_x.shape[0]

@@ -244,7 +244,7 @@ class Scene:
         """One step (with sub-step retries for the implicit scheme). Returns False if it failed."""
         dt = self.dt if dt is None else dt
         ok = kr.step(self.integrator == "implicit", *self._args(st), dt, float(u_star), float(load_k),
-                        self.max_depth)
+                     self.max_depth)
         if ok:
             st.t += dt
         return bool(ok)
